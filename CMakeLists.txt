@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.18)
+project(t3tune VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(T3TUNE_WITH_OPENMP "Parallel rollouts with OpenMP" ON)
+option(T3TUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(T3TUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial)
+if(T3TUNE_WITH_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+
+set(T3TUNE_WARNINGS -Wall -Wextra)
+
+# The library: every .cpp under src/.
+file(GLOB_RECURSE T3TUNE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(t3tune ${T3TUNE_SOURCES})
+add_library(t3tune::t3tune ALIAS t3tune)
+target_include_directories(t3tune PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_options(t3tune PRIVATE ${T3TUNE_WARNINGS})
+target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}"
+  T3TUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt yaml-cpp SUNDIALS::cvode SUNDIALS::nvecserial)
+if(T3TUNE_WITH_OPENMP)
+  target_link_libraries(t3tune PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(t3tune PUBLIC T3TUNE_WITH_OPENMP=1)
+endif()
+
+# The program.
+file(GLOB T3TUNE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/t3tune/*.cpp)
+add_executable(t3tune_app ${T3TUNE_APP_SOURCES})
+set_target_properties(t3tune_app PROPERTIES OUTPUT_NAME t3tune RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_options(t3tune_app PRIVATE ${T3TUNE_WARNINGS})
+target_link_libraries(t3tune_app PRIVATE t3tune CLI11::CLI11)
+
+install(TARGETS t3tune EXPORT t3tuneTargets ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
+install(TARGETS t3tune_app RUNTIME DESTINATION bin)
+install(DIRECTORY include/ DESTINATION include)
+install(EXPORT t3tuneTargets NAMESPACE t3tune:: DESTINATION lib/cmake/t3tune)
+
+if(T3TUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(T3TUNE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,58 @@
+// t3tune eval --model M.json --points P.csv [--out O.csv]
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/io/csv_table.hpp"
+#include "t3tune/io/input_error.hpp"
+#include "t3tune/io/model_file.hpp"
+
+namespace t3tune::app {
+namespace {
+
+struct EvalOptions {
+  std::string model_path, points_path, out_path;
+};
+
+void RunEval(const EvalOptions& o) {
+  const FlsModel model = ReadModelFile(o.model_path);
+  const CsvTable points = ReadCsv(o.points_path);
+  std::vector<const std::vector<double>*> cols;
+  for (const FlsInput& in : model.inputs) cols.push_back(&points.Column(in.name, o.points_path));
+  if (points.FindColumn("y") >= 0) throw InputError(o.points_path + ": has a column 'y', which eval would overwrite");
+  FlsEvaluator eval(model);
+  std::vector<double> x(model.inputs.size()), y(points.NumRows());
+  for (size_t r = 0; r < points.NumRows(); ++r) {
+    for (size_t i = 0; i < cols.size(); ++i) x[i] = (*cols[i])[r];
+    y[r] = eval.Evaluate(x.data());
+  }
+  CsvTable out = points;
+  out.AddColumn("y", std::move(y));
+  if (o.out_path.empty()) {
+    std::fputs(FormatCsv(out).c_str(), stdout);
+  } else {
+    WriteCsvAtomic(o.out_path, out);
+  }
+  if (eval.workspace().zero_denominators > 0) {
+    std::fprintf(stderr, "t3tune eval: %lld zero-denominator events (points outside every MF support gave y = 0)\n",
+                 static_cast<long long>(eval.workspace().zero_denominators));
+  }
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& app) {
+  auto opts = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Evaluate an FLS model file at points from a CSV");
+  cmd->footer(
+      "Example:\n  t3tune eval --model model.json --points points.csv --out values.csv\n"
+      "points.csv has one column per model input, by name; the output repeats them and adds y.");
+  cmd->add_option("--model", opts->model_path, "Model file (SPEC section 2 JSON)")->required();
+  cmd->add_option("--points", opts->points_path, "CSV with one column per model input")->required();
+  cmd->add_option("--out", opts->out_path, "Output CSV (default: standard output)");
+  cmd->callback([opts] { RunEval(*opts); });
+}
+
+}  // namespace t3tune::app

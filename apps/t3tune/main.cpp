@@ -1,0 +1,28 @@
+// t3tune: identify a type-3 fuzzy model of a robot's dynamics, tune its controller, export it.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "t3tune/io/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"t3tune: type-3 fuzzy identification, controller tuning and export for chained-form robots"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", T3TUNE_VERSION);
+  t3tune::app::AddEvalCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const t3tune::InputError& e) {
+    std::fprintf(stderr, "t3tune: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "t3tune: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,30 @@
+// The structure of an FLS without its numbers: MF counts, rule strides, the distinct slice levels.
+// Shared by the evaluator (any scalar) and by code that packs parameters into flat arrays
+// (identification, tuning, export). Built once from an FlsModel; cheap to copy.
+#pragma once
+
+#include <vector>
+
+#include "t3tune/fuzzy/fls_model.hpp"
+
+namespace t3tune {
+
+struct FlsLayout {
+  FlsType type = FlsType::kT3;
+  std::vector<int> mfs;          // N_i per input
+  std::vector<int> mf_offset;    // offset of input i's MFs in a flat array (size n + 1)
+  std::vector<int> rule_stride;  // rule index = sum_i j_i * rule_stride[i]; last input has stride 1
+  int num_rules = 0;
+  // Distinct levels appearing in the slices, with y = sum_q level_weight[q] * N_q / D_q.
+  std::vector<double> levels;
+  std::vector<double> level_weight;  // sum of occurrences of levels[q] divided by S = sum_k (al_k + au_k)
+
+  explicit FlsLayout(const FlsModel& model);
+  FlsLayout() = default;
+  int NumInputs() const { return static_cast<int>(mfs.size()); }
+  int NumMfsTotal() const { return mf_offset.empty() ? 0 : mf_offset.back(); }
+  int NumLevels() const { return static_cast<int>(levels.size()); }
+  int MaxMfsPerInput() const;
+};
+
+}  // namespace t3tune

@@ -1,0 +1,66 @@
+// A type-1, interval type-2 or type-3 fuzzy logic system (FLS) with triangular-based MFs on a full rule grid.
+//
+// This is the immutable description of ../shared/SPEC.md section 2: inputs with their MFs (centre `c`,
+// upper half-width `wu`, lower half-width `wl`, 0 < wl <= wu, same unit as the input), K slices with levels
+// (al <= au in (0, 1]), and two consequent vectors (upper `wbar`, lower `wlow`) of one entry per rule.
+// Rules enumerate the grid with the LAST input varying fastest.
+//
+//   FlsModel m = FlsModel::MakeGrid(FlsType::kT3, {"e1", "e3"}, {{-2, 2}, {-2, 2}}, {5, 5});
+//   std::string why;
+//   if (!m.IsValid(&why)) throw std::invalid_argument(why);
+//   FlsEvaluator eval(m);               // see fls_evaluator.hpp
+//   double y = eval.Evaluate(x);
+//
+// T1 is stored as T2 with wl == wu and wlow == wbar (exactly a zero-order Takagi-Sugeno system).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace t3tune {
+
+enum class FlsType { kT1, kT2, kT3 };
+const char* FlsTypeToString(FlsType type);                 // "t1", "t2", "t3"
+bool StringToFlsType(const std::string& name, FlsType* type);
+
+struct FlsInput {
+  std::string name;
+  std::vector<double> centres;       // strictly increasing is not required, but typical
+  std::vector<double> upper_widths;  // wu > 0
+  std::vector<double> lower_widths;  // 0 < wl <= wu
+  int NumMfs() const { return static_cast<int>(centres.size()); }
+};
+
+struct FlsSlice {
+  double lower_level = 1.0;  // al in (0, 1]
+  double upper_level = 1.0;  // au in [al, 1]
+};
+
+struct FlsModel {
+  FlsType type = FlsType::kT3;
+  std::vector<FlsInput> inputs;
+  std::vector<FlsSlice> slices;
+  std::vector<double> upper_rules;  // wbar, one per rule
+  std::vector<double> lower_rules;  // wlow, one per rule
+
+  int NumInputs() const { return static_cast<int>(inputs.size()); }
+  int NumRules() const;        // prod_i N_i (0 without inputs)
+  int NumMfsTotal() const;     // sum_i N_i
+
+  // Checks sizes, finiteness, 0 < wl <= wu, levels in (0, 1] with al <= au, and the T1 ties
+  // (wl == wu, wlow == wbar, one slice (1, 1)). On failure writes a message naming the key
+  // (e.g. "inputs[1].lower_widths[3] = 2 > upper_widths[3] = 1.5") to *why.
+  bool IsValid(std::string* why) const;
+
+  // Default slice levels of SPEC section 2: T3 (0.2,0.4),(0.5,0.7),(0.8,1.0); T2 and T1 (1,1).
+  static std::vector<FlsSlice> DefaultSlices(FlsType type);
+
+  // Evenly spaced centres over each [lo, hi], zero consequents, widths as multiples of the spacing:
+  // wu = upper_factor * spacing, wl = lower_factor * spacing (T1 uses wl = wu).
+  static FlsModel MakeGrid(FlsType type, const std::vector<std::string>& names,
+                           const std::vector<std::array<double, 2>>& ranges, const std::vector<int>& mfs,
+                           double upper_factor = 1.5, double lower_factor = 1.0);
+};
+
+}  // namespace t3tune

@@ -1,0 +1,14 @@
+// Reading JSON documents with one-line errors that name the file and the byte of a syntax error.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace t3tune {
+
+nlohmann::json ReadJsonFile(const std::string& path);
+// Atomic, 2-space indented, numbers in shortest round-trip form.
+void WriteJsonFileAtomic(const std::string& path, const nlohmann::json& j);
+
+}  // namespace t3tune

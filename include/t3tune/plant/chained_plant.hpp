@@ -1,0 +1,57 @@
+// The chained-form robot of SPEC section 1 with a pluggable unknown function F and disturbance d:
+//
+//   z1' = u1,   z2' = u2,   z3' = F(z) + z2*u1 + d(t) + w(t)      (w: process noise, added by the simulator)
+//
+// Written once, templated on the scalar (double for rollouts, ceres::Jet for output-error identification).
+// F and d are chosen by name so scenarios, datasets and configs can select them:
+//   F: "case_study"  z1 + z2^2 + z3          (the paper's (61))
+//      "mild"        sin(z1) + 0.5*z2^2 - 0.3*z1*z2 + 0.5*tanh(z3)   (bounded growth; datasets and tests)
+//      "zero"        0
+//   d: "case_study"  sin(0.1*pi*t)
+//      "zero"        0
+// The controller never sees this object (see control/controller.hpp); only the simulator and data tools do.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+namespace t3tune {
+
+enum class PlantFunction { kCaseStudy, kMild, kZero };
+enum class Disturbance { kCaseStudy, kZero };
+
+const char* PlantFunctionToString(PlantFunction f);
+bool StringToPlantFunction(const std::string& name, PlantFunction* f);
+const char* DisturbanceToString(Disturbance d);
+bool StringToDisturbance(const std::string& name, Disturbance* d);
+
+struct ChainedPlant {
+  PlantFunction function = PlantFunction::kCaseStudy;
+  Disturbance disturbance = Disturbance::kCaseStudy;
+
+  template <typename T>
+  T F(const T* z) const {
+    using std::sin;
+    using std::tanh;
+    switch (function) {
+      case PlantFunction::kCaseStudy: return z[0] + z[1] * z[1] + z[2];
+      case PlantFunction::kMild: return sin(z[0]) + 0.5 * z[1] * z[1] - 0.3 * z[0] * z[1] + 0.5 * tanh(z[2]);
+      case PlantFunction::kZero: return T(0.0);
+    }
+    return T(0.0);
+  }
+
+  double D(double t) const {
+    return disturbance == Disturbance::kCaseStudy ? std::sin(0.1 * M_PI * t) : 0.0;
+  }
+
+  // z' for state z, inputs u, time t, process noise w (held by the caller over the control period).
+  template <typename T>
+  void Derivative(const T* z, const double* u, double t, double w, T* dz) const {
+    dz[0] = T(u[0]);
+    dz[1] = T(u[1]);
+    dz[2] = F(z) + z[1] * u[0] + D(t) + w;
+  }
+};
+
+}  // namespace t3tune
