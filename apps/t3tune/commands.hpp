@@ -7,5 +7,6 @@
 namespace t3tune::app {
 
 void AddEvalCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
 
 }  // namespace t3tune::app
