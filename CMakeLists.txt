@@ -54,6 +54,22 @@ install(TARGETS t3tune EXPORT t3tuneTargets ARCHIVE DESTINATION lib LIBRARY DEST
 install(TARGETS t3tune_app RUNTIME DESTINATION bin)
 install(DIRECTORY include/ DESTINATION include)
 install(EXPORT t3tuneTargets NAMESPACE t3tune:: DESTINATION lib/cmake/t3tune)
+# Package config: consumers call find_package(t3tune) and link t3tune::t3tune.
+file(WRITE ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.3 NO_MODULE)
+find_dependency(Ceres)
+find_dependency(nlohmann_json 3)
+find_dependency(NLopt)
+find_dependency(yaml-cpp)
+find_dependency(SUNDIALS COMPONENTS cvode nvecserial)
+find_dependency(OpenMP COMPONENTS CXX)
+include("${CMAKE_CURRENT_LIST_DIR}/t3tuneTargets.cmake")
+]=])
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/t3tuneConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake ${PROJECT_BINARY_DIR}/t3tuneConfigVersion.cmake
+  DESTINATION lib/cmake/t3tune)
 
 if(T3TUNE_BUILD_TESTS)
   enable_testing()

@@ -9,3 +9,9 @@ target_compile_definitions(t3tune_tests PRIVATE
   T3TUNE_BINARY="$<TARGET_FILE:t3tune_app>")
 add_dependencies(t3tune_tests t3tune_app)
 gtest_discover_tests(t3tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The exported package works for a consumer: install into a scratch prefix, build tests/install_consumer, run it.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
