@@ -106,7 +106,8 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
     for (size_t k = 0; k < p.series.size(); ++k) {
       const FigureSeries& ser = p.series[k];
       s += (k ? ", " : "") + std::string("$d") + std::to_string(block++) + " using 1:2 with " +
-           (ser.points ? "points pt 7 ps 0.6" : "lines lw 1.5") + " title " + GnuplotQuote(ser.title);
+           (ser.points ? "points pt 7 ps 0.6" : "lines lw 1.5") + (ser.dashed ? " dt 2" : "") +
+           (ser.colour > 0 ? " lc " + std::to_string(ser.colour) : "") + " title " + GnuplotQuote(ser.title);
     }
     if (p.series.empty()) s += "NaN notitle";
     s += "\n";

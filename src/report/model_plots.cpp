@@ -16,8 +16,11 @@ std::string Fmt(double v) {
   return buf;
 }
 
-FigureSeries Curve(const std::string& title, double lo, double hi, double c, double w, double a, bool upper) {
+FigureSeries Curve(const std::string& title, double lo, double hi, double c, double w, double a, bool upper,
+                   int colour) {
   FigureSeries s{title, {}, {}};
+  s.colour = colour;
+  s.dashed = !upper;
   const int n = 400;
   for (int k = 0; k <= n; ++k) {
     const double x = lo + (hi - lo) * k / n;
@@ -39,9 +42,9 @@ void PlotModelMembership(const FlsModel& model, const std::string& png_path) {
     FigurePanel p{"input " + in.name + ": upper (wu) and lower (wl) MFs at a = 1", in.name, "membership", {}};
     for (int j = 0; j < in.NumMfs(); ++j) {
       const std::string tag = "MF" + std::to_string(j + 1);
-      p.series.push_back(Curve(tag + " upper", lo, hi, in.centres[j], in.upper_widths[j], 1.0, true));
+      p.series.push_back(Curve(tag + " upper", lo, hi, in.centres[j], in.upper_widths[j], 1.0, true, j + 1));
       if (model.type != FlsType::kT1) {
-        p.series.push_back(Curve(tag + " lower", lo, hi, in.centres[j], in.lower_widths[j], 1.0, false));
+        p.series.push_back(Curve(tag + " lower", lo, hi, in.centres[j], in.lower_widths[j], 1.0, false, j + 1));
       }
     }
     panels.push_back(std::move(p));
@@ -52,9 +55,11 @@ void PlotModelMembership(const FlsModel& model, const std::string& png_path) {
     const double c = in.centres[j], wu = in.upper_widths[j], wl = in.lower_widths[j];
     FigurePanel p{"input " + in.name + ", MF" + std::to_string(j + 1) + ": nested footprints at each level a",
                   in.name, "membership", {}};
-    for (double a : layout.levels) {
-      p.series.push_back(Curve("U, a=" + Fmt(a), c - 1.1 * wu, c + 1.1 * wu, c, wu, a, true));
-      p.series.push_back(Curve("L, a=" + Fmt(a), c - 1.1 * wu, c + 1.1 * wu, c, wl, a, false));
+    for (size_t q = 0; q < layout.levels.size(); ++q) {
+      const double a = layout.levels[q];
+      const int colour = static_cast<int>(q) + 1;
+      p.series.push_back(Curve("U, a=" + Fmt(a), c - 1.1 * wu, c + 1.1 * wu, c, wu, a, true, colour));
+      p.series.push_back(Curve("L, a=" + Fmt(a), c - 1.1 * wu, c + 1.1 * wu, c, wl, a, false, colour));
     }
     panels.push_back(std::move(p));
   }

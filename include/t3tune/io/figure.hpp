@@ -15,6 +15,8 @@ struct FigureSeries {
   std::string title;
   std::vector<double> x, y;
   bool points = false;  // markers instead of a line
+  bool dashed = false;
+  int colour = 0;       // 1-based gnuplot line colour index; 0: next in the cycle
 };
 
 struct FigurePanel {
