@@ -36,8 +36,8 @@ void RunEval(const EvalOptions& o) {
     WriteCsvAtomic(o.out_path, out);
   }
   if (eval.workspace().zero_denominators > 0) {
-    std::fprintf(stderr, "t3tune eval: %lld zero-denominator events (points outside every MF support gave y = 0)\n",
-                 static_cast<long long>(eval.workspace().zero_denominators));
+    std::fprintf(stderr, "t3tune eval: %lld of %zu points fell outside every MF support of an input (y = 0 there)\n",
+                 static_cast<long long>(eval.workspace().zero_denominators), points.NumRows());
   }
 }
 

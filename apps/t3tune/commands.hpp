@@ -8,5 +8,13 @@ namespace t3tune::app {
 
 void AddEvalCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
+void AddCompareCommand(CLI::App& app);
+void AddPlotCommand(CLI::App& app);
+void AddGenerateCommand(CLI::App& app);
+void AddIdentifyCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
+void AddReplayCommand(CLI::App& app);
+void AddTuneCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 
 }  // namespace t3tune::app

@@ -13,6 +13,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", T3TUNE_VERSION);
   t3tune::app::AddEvalCommand(app);
   t3tune::app::AddRunCommand(app);
+  t3tune::app::AddCompareCommand(app);
+  t3tune::app::AddPlotCommand(app);
+  t3tune::app::AddGenerateCommand(app);
+  t3tune::app::AddIdentifyCommand(app);
+  t3tune::app::AddSimulateCommand(app);
+  t3tune::app::AddReplayCommand(app);
+  t3tune::app::AddTuneCommand(app);
+  t3tune::app::AddExportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,51 @@
+// The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double and compiled
+// three times (GCC function multiversioning, chosen once at load time by the CPU): plain x86-64 with the C
+// library's log/exp, AVX2 + FMA and AVX-512 with the vectorised kernels of poly_math.hpp. `flatten` inlines
+// the whole kernel into each version, so every loop in it is compiled for the same vector width (mixing
+// widths between a writer and the next reader made stores fail to forward and cost more than the work).
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
+#include "poly_math.hpp"
+
 namespace t3tune {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+
+__attribute__((target("default"), flatten)) double EvaluateDouble(const FlsLayout& layout,
+                                                                  const FlsParameters<double>& p, const double* x,
+                                                                  FlsWorkspace<double>* ws,
+                                                                  FlsRegressor<double>* regressor) {
+  return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
+}
+__attribute__((target("arch=x86-64-v3"), flatten)) double EvaluateDouble(const FlsLayout& layout,
+                                                                         const FlsParameters<double>& p,
+                                                                         const double* x, FlsWorkspace<double>* ws,
+                                                                         FlsRegressor<double>* regressor) {
+  return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
+}
+__attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const FlsLayout& layout,
+                                                                         const FlsParameters<double>& p,
+                                                                         const double* x, FlsWorkspace<double>* ws,
+                                                                         FlsRegressor<double>* regressor) {
+  return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
+}
+
+#else
+
+double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
+                      FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
+  return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
+}
+
+#endif
+
+}  // namespace
+
+double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
+                   FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
+  return EvaluateDouble(layout, p, x, ws, regressor);
+}
 
 FlsFlatParameters::FlsFlatParameters(const FlsModel& model) {
   for (const FlsInput& in : model.inputs) {

@@ -30,6 +30,10 @@ FlsLayout::FlsLayout(const FlsModel& model) : type(model.type) {
     }
   }
   for (double& w : level_weight) w /= total;
+  std::vector<double> inverse_levels;
+  for (double a : levels) inverse_levels.push_back(1.0 / a);
+  upper_powers = UnitPowerPlan(inverse_levels);
+  lower_powers = UnitPowerPlan(levels);
 }
 
 int FlsLayout::MaxMfsPerInput() const {

@@ -1,6 +1,7 @@
 #include "t3tune/fuzzy/fls_model.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace t3tune {
@@ -42,11 +43,17 @@ bool Fail(std::string* why, const std::string& message) {
   return false;
 }
 
+// Shortest text that reads back to v (0.7, not 0.69999999999999996).
 std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+  std::string text;
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::ostringstream os;
+    os.precision(digits);
+    os << v;
+    text = os.str();
+    if (std::strtod(text.c_str(), nullptr) == v) break;
+  }
+  return text;
 }
 
 }  // namespace

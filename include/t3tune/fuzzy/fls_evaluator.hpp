@@ -3,26 +3,45 @@
 //
 //   FlsLayout layout(model);
 //   FlsWorkspace<double> ws(layout);                     // reusable; no allocation per evaluation
-//   FlsParameters<double> p = FlsParameters<double>::Of(model);
+//   FlsFlatParameters flat(model);                       // or arrays of Jets packed the same way
 //   FlsRegressor<double> reg(layout);                    // optional
-//   double y = EvaluateFls(layout, p, x, &ws, &reg);     // x: one value per input
+//   double y = EvaluateFls(layout, flat.View(), x, &ws, &reg);   // x: one value per input
 //
-// Only MFs whose support contains the (clamped) input are visited, and only the rules they span.
-// y is linear in the consequents: y = reg.upper . wbar + reg.lower . wlow.
-// A zero denominator at a level makes that level's contribution 0 and is counted in ws.zero_denominators.
+// What is computed (SPEC section 2): each input clamped to [min_j c_ij, max_j c_ij]; memberships
+// U_a = 1 - min(1, |x - c| / wu)^(1/a), L_a = 1 - min(1, |x - c| / wl)^a at every distinct slice level;
+// product firing over the full grid (last input fastest); per level F_a = sum_l (Ubar wbar + Llow wlow) /
+// sum_l (Ubar + Llow); y = sum_k (au_k F_au_k + al_k F_al_k) / sum_k (au_k + al_k).
 //
-// Parameter arrays are flat: centres/upper_widths/lower_widths have layout.NumMfsTotal() entries
-// (input i's MFs start at layout.mf_offset[i]); the rule vectors have layout.num_rules entries.
-// For T1, pass the same arrays for upper and lower widths and for upper and lower rules.
+// How: only MFs whose support contains the input are visited (|x - c| < w), and only the rules they span;
+// the denominator factorises over inputs (sum_l prod_i = prod_i sum_j); powers come from the layout's
+// UnitPowerPlan (one log per distance at most, both footprint sides in one batch). T1 (layout.type == kT1)
+// ignores the lower arrays and computes the upper footprint once: with wl == wu and wlow == wbar the SPEC
+// formula reduces to sum Ubar wbar / sum Ubar. One kernel (EvaluateKernel) does all of it for any scalar; for
+// double it is instantiated with the level count fixed (1, 2, 4 or 8 lanes, padded with zero memberships) and
+// compiled for AVX2 / AVX-512 with vectorised log and exp (fls_evaluator.cpp); Jets use the general kernel.
+// docs/evaluator.md has the measured costs.
+//
+// Conventions:
+// - Parameter arrays are flat: centres/upper_widths/lower_widths have layout.NumMfsTotal() entries (input i's
+//   MFs start at layout.mf_offset[i]); the rule vectors have layout.num_rules entries. For T1 pass the same
+//   arrays for upper and lower (the lower ones are not read).
+// - Regressor: y = reg.upper . wbar + reg.lower . wlow exactly (SPEC's xi_u, xi_l). For T1 both halves are
+//   equal (each is half of dy/dw of the tied consequent w = wbar = wlow).
+// - Zero denominator (the clamped input falls in a gap of the upper supports): that level contributes 0, y = 0,
+//   the regressor is 0, and ws->zero_denominators counts the evaluation once.
+// - A NaN input gives y = NaN (and a NaN regressor): NaN is propagated, never turned into a number.
+// - Derivatives: at |x - c| == 0 the membership's derivative is taken as 0 (SPEC), so Jets never see NaN.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "t3tune/fuzzy/fls_layout.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
-#include "t3tune/fuzzy/membership.hpp"
+#include "t3tune/fuzzy/unit_power.hpp"
 
 namespace t3tune {
 
@@ -35,7 +54,7 @@ struct FlsParameters {
   const T* lower_rules = nullptr;
 };
 
-// Views of a model's own double arrays (flattened copies are kept in FlsFlatParameters).
+// A model's numbers flattened in the evaluator's order (see FlsParameters).
 struct FlsFlatParameters {
   std::vector<double> centres, upper_widths, lower_widths, upper_rules, lower_rules;
   explicit FlsFlatParameters(const FlsModel& model);
@@ -53,181 +72,390 @@ struct FlsRegressor {
 };
 
 template <typename T>
+class FlsWorkspace;
+
+namespace fls_internal {
+
+// The active MFs of one side of the footprint (upper or lower), for every input. Slots are contiguous:
+// input i owns slots first[i] .. first[i] + count[i] - 1.
+template <typename T>
+struct ActiveSide {
+  std::vector<int> first, count;  // [input]
+  std::vector<int> index;         // [slot] MF index within its input
+  std::vector<T> distance;        // [slot] |x - c|, then normalised by the width: in [0, 1)
+  std::vector<T> value;           // [slot][level] membership
+  std::vector<T> sum;             // [input][level] sum of the input's memberships
+  std::vector<T> numerator;       // [level] sum over the spanned rules of firing * consequent
+  int total = 0;                  // slots in use
+
+  void Resize(int n, int num_mfs, int nq) {
+    first.assign(static_cast<size_t>(n), 0);
+    count.assign(static_cast<size_t>(n), 0);
+    index.assign(static_cast<size_t>(num_mfs), 0);
+    distance.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(0.0));  // UnitPowers reads whole chunks
+    value.assign(static_cast<size_t>(num_mfs * nq), T(0.0));
+    sum.assign(static_cast<size_t>(n * nq), T(0.0));
+    numerator.assign(static_cast<size_t>(nq), T(0.0));
+  }
+};
+
+template <typename T, int kLevels, typename Math>
+T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+                 FlsRegressor<T>* regressor);
+
+// Lanes per slot for the level arrays: up to 2 levels as they are, more padded to 4 or 8 (padding lanes have
+// membership 0), so that a per-level loop is whole vector registers.
+inline int LevelLanes(int num_levels) {
+  return num_levels <= 2 ? num_levels : num_levels <= 4 ? 4 : num_levels <= 8 ? 8 : num_levels;
+}
+
+// x clamped to [min_j c_j, max_j c_j]. Doubles compare values and return one; other scalars (Jets) track
+// indices and return a reference to x or to a centre, to avoid copying derivative vectors.
+template <typename T>
+using ClampResult = std::conditional_t<std::is_floating_point<T>::value, T, const T&>;
+
+template <typename T>
+inline ClampResult<T> ClampToCentres(const T& x, const T* c, int count) {
+  if constexpr (std::is_floating_point<T>::value) {
+    T lo = c[0], hi = c[0];
+    for (int j = 1; j < count; ++j) {
+      lo = c[j] < lo ? c[j] : lo;
+      hi = hi < c[j] ? c[j] : hi;
+    }
+    return x < lo ? lo : (hi < x ? hi : x);
+  } else {
+    int j_lo = 0, j_hi = 0;
+    for (int j = 1; j < count; ++j) {
+      j_lo = c[j] < c[j_lo] ? j : j_lo;
+      j_hi = c[j_hi] < c[j] ? j : j_hi;
+    }
+    return x < c[j_lo] ? c[j_lo] : (c[j_hi] < x ? c[j_hi] : x);
+  }
+}
+
+}  // namespace fls_internal
+
+template <typename T>
 class FlsWorkspace {
  public:
   explicit FlsWorkspace(const FlsLayout& layout)
-      : num_levels_(layout.NumLevels()),
-        max_mfs_(layout.MaxMfsPerInput()),
-        active_count_(layout.NumInputs()),
-        active_lower_count_(layout.NumInputs()),
-        active_index_(static_cast<size_t>(layout.NumInputs() * max_mfs_)),
-        upper_value_(static_cast<size_t>(layout.NumInputs() * max_mfs_ * num_levels_)),
-        lower_value_(static_cast<size_t>(layout.NumInputs() * max_mfs_ * num_levels_)),
-        prefix_upper_(static_cast<size_t>((layout.NumInputs() + 1) * num_levels_)),
-        prefix_lower_(static_cast<size_t>((layout.NumInputs() + 1) * num_levels_)),
-        numerator_(static_cast<size_t>(num_levels_)),
-        denominator_(static_cast<size_t>(num_levels_)),
-        odometer_(static_cast<size_t>(layout.NumInputs())),
-        active_rule_(static_cast<size_t>(layout.num_rules)),
-        active_rule_upper_(static_cast<size_t>(layout.num_rules * num_levels_)),
-        active_rule_lower_(static_cast<size_t>(layout.num_rules * num_levels_)) {}
+      : num_inputs_(layout.NumInputs()),
+        num_levels_(layout.NumLevels()),
+        lanes_(std::is_floating_point<T>::value ? fls_internal::LevelLanes(num_levels_) : num_levels_) {
+    const int num_mfs = layout.NumMfsTotal();
+    upper_.Resize(num_inputs_, num_mfs, lanes_);
+    lower_.Resize(num_inputs_, num_mfs, lanes_);
+    ones_row_.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(1.0));
+    power_scratch_.assign(static_cast<size_t>(UnitPowerScratchSize(layout.upper_powers, num_mfs) +
+                                              UnitPowerScratchSize(layout.lower_powers, num_mfs)),
+                          T(0.0));
+    upper_rows_.assign(static_cast<size_t>(lanes_), ones_row_.data());
+    lower_rows_.assign(static_cast<size_t>(lanes_), ones_row_.data());
+    const int max_mfs = layout.MaxMfsPerInput();
+    upper_candidate_.assign(static_cast<size_t>(max_mfs), T(0.0));
+    lower_candidate_.assign(static_cast<size_t>(max_mfs), T(0.0));
+    prefix_.assign(static_cast<size_t>((num_inputs_ + 1) * lanes_), T(0.0));
+    level_scratch_.assign(static_cast<size_t>(4 * lanes_), T(0.0));
+  }
 
-  std::int64_t zero_denominators = 0;  // events since construction (or the caller's last reset)
-  std::int64_t evaluations = 0;
+  std::int64_t zero_denominators = 0;  // evaluations that met a zero denominator (y = 0 there)
+  std::int64_t evaluations = 0;        // since construction (or the caller's last reset)
 
  private:
-  template <typename S>
-  friend S EvaluateFls(const FlsLayout&, const FlsParameters<S>&, const S*, FlsWorkspace<S>*, FlsRegressor<S>*);
+  template <typename S, int kLevels, typename Math>
+  friend S fls_internal::EvaluateKernel(const FlsLayout&, const FlsParameters<S>&, const S*, FlsWorkspace<S>*,
+                                        FlsRegressor<S>*);
 
-  int num_levels_, max_mfs_;
-  std::vector<int> active_count_, active_lower_count_, active_index_;
-  std::vector<T> upper_value_, lower_value_;  // [input][active slot][level]
-  std::vector<T> prefix_upper_, prefix_lower_;
-  std::vector<T> numerator_, denominator_;
-  std::vector<int> odometer_;
-  std::vector<int> active_rule_;
-  std::vector<T> active_rule_upper_, active_rule_lower_;  // [active rule][level]
+  int num_inputs_, num_levels_;
+  int lanes_;  // per-slot stride of the level arrays: num_levels_, padded for doubles (see LevelLanes)
+  fls_internal::ActiveSide<T> upper_, lower_;
+  std::vector<T> power_scratch_;                      // UnitPowers rows of both sides
+  std::vector<const T*> upper_rows_, lower_rows_;     // [lane] row of d^p, for level counts not fixed
+  std::vector<T> ones_row_;                           // d^p of a padding lane: membership 1 - 1 = 0
+  std::vector<T> upper_candidate_, lower_candidate_;  // [MF of one input] normalised distances
+  std::vector<T> prefix_;         // [depth][level]
+  std::vector<T> level_scratch_;  // 4 x [level], for level counts not known at compile time
 };
 
-template <typename T>
-T EvaluateFls(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
-              FlsRegressor<T>* regressor = nullptr) {
-  const int n = layout.NumInputs();
-  const int nq = ws->num_levels_;
-  const int stride_mf = ws->max_mfs_;
+namespace fls_internal {
+
+// For every combination of active slots of inputs i..n-2 (last input fastest), with
+// prefix'[q] = prefix[q] * prod value_k[slot_k][q], calls visit(base + sum index_k * stride_k, prefix') (the
+// rule index at the last input's MF 0). Recursion depth n - 1; with the level count fixed the prefixes live in
+// registers, otherwise in buffer (n * lanes values).
+template <typename T, int kLevels, typename Visit>
+void ForEachRulePrefix(int i, int n, int nq_dynamic, const int* rule_stride, const ActiveSide<T>& side,
+                       const T* prefix, int base, T* buffer, Visit& visit) {
+  const int nq = kLevels > 0 ? kLevels : nq_dynamic;  // lanes
+  if (i == n - 1) {
+    visit(base, prefix);
+    return;
+  }
+  T next_local[kLevels > 0 ? kLevels : 1];
+  T* next = kLevels > 0 ? next_local : buffer + (i + 1) * nq;
+  const int begin = side.first[static_cast<size_t>(i)];
+  const int end = begin + side.count[static_cast<size_t>(i)];
+  const T* value = side.value.data();
+  const int* index = side.index.data();
+  for (int s = begin; s < end; ++s) {
+    for (int q = 0; q < nq; ++q) next[q] = prefix[q] * value[s * nq + q];
+    const int b = base + index[s] * rule_stride[i];
+    if (i + 2 == n) {
+      visit(b, static_cast<const T*>(next));
+    } else {
+      ForEachRulePrefix<T, kLevels>(i + 1, n, nq, rule_stride, side, next, b, buffer, visit);
+    }
+  }
+}
+
+// The evaluator. kLevels > 0 fixes the number of distinct levels at compile time (the per-level loops unroll
+// and the accumulators stay in registers); kLevels == 0 reads it from the layout. Math is the log/exp batch
+// policy of UnitPowers.
+template <typename T, int kLevels, typename Math>
+T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+                 FlsRegressor<T>* regressor) {
+  // Plain floating point compacts the active MFs without branches; a Jet branches (skipping the copy of an
+  // inactive MF's derivatives is worth more than a mispredicted branch).
+  constexpr bool kPlain = std::is_floating_point<T>::value;
+  constexpr int kLocal = kLevels > 0 ? kLevels : 1;
+  using std::abs;
+  const int n = ws->num_inputs_;
+  // nq: lanes per slot in the level arrays (kLevels when fixed: the real levels padded); nr: real levels.
+  const int nq = kLevels > 0 ? kLevels : ws->lanes_;
+  const int nr = ws->num_levels_;
+  const bool tied = layout.type == FlsType::kT1;  // lower footprint == upper, wlow == wbar
+  ActiveSide<T>& up = ws->upper_;
+  ActiveSide<T>& lo = ws->lower_;
+  int* up_index = up.index.data();
+  int* lo_index = lo.index.data();
+  T* up_dist = up.distance.data();
+  T* lo_dist = lo.distance.data();
   ++ws->evaluations;
 
-  // 1. Active MFs of each input, their memberships at every level.
+  auto fill_regressor = [&](const T& v) {
+    if (regressor != nullptr) {
+      std::fill(regressor->upper.begin(), regressor->upper.end(), v);
+      std::fill(regressor->lower.begin(), regressor->lower.end(), v);
+    }
+  };
+
+  // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| / w < 1.
+  //    Every MF's distance is computed (no data-dependent branch for doubles), then the active ones compacted.
+  T* du = ws->upper_candidate_.data();
+  T* dl = ws->lower_candidate_.data();
+  bool any_empty = n == 0, lower_empty = false;
+  int nu = 0, nl = 0;
   for (int i = 0; i < n; ++i) {
-    const int off = layout.mf_offset[i];
-    const int count = layout.mfs[i];
-    T lo = p.centres[off], hi = p.centres[off];
-    for (int j = 1; j < count; ++j) {
-      if (p.centres[off + j] < lo) lo = p.centres[off + j];
-      if (p.centres[off + j] > hi) hi = p.centres[off + j];
+    if (!(x[i] == x[i])) {
+      const T nan = T(std::numeric_limits<double>::quiet_NaN());
+      fill_regressor(nan);
+      return nan;
     }
-    T xi = x[i];
-    if (xi < lo) xi = lo;
-    if (xi > hi) xi = hi;
-    int active = 0, active_lower = 0;
-    int* index = &ws->active_index_[static_cast<size_t>(i * stride_mf)];
-    // Upper support contains lower support (wl <= wu), so lower-active MFs are listed first.
-    for (int pass = 0; pass < 2; ++pass) {
+    const int off = layout.mf_offset[static_cast<size_t>(i)];
+    const int count = layout.mfs[static_cast<size_t>(i)];
+    const T* c = p.centres + off;
+    const T* wu = p.upper_widths + off;
+    const T* wl = p.lower_widths + off;
+    const ClampResult<T> xi = ClampToCentres(x[i], c, count);
+    for (int j = 0; j < count; ++j) {
+      T diff = abs(xi - c[j]);
+      if (!kPlain && diff == T(0.0)) diff = T(0.0);  // |.| has no derivative at 0; SPEC takes it as 0
+      du[j] = diff / wu[j];
+      if (!tied) dl[j] = diff / wl[j];
+    }
+    const int start_u = nu, start_l = nl;
+    for (int j = 0; j < count; ++j) {
+      const bool in_upper = du[j] < T(1.0);
+      if (kPlain || in_upper) {
+        up_index[nu] = j;
+        up_dist[nu] = du[j];
+        nu += in_upper;
+      }
+    }
+    if (!tied) {
       for (int j = 0; j < count; ++j) {
-        const T& c = p.centres[off + j];
-        T diff = xi - c;
-        if (diff < T(0.0)) diff = -diff;
-        const bool in_lower = diff < p.lower_widths[off + j];
-        const bool in_upper = diff < p.upper_widths[off + j];
-        if (pass == 0 ? !in_lower : (in_lower || !in_upper)) continue;
-        T* up = &ws->upper_value_[static_cast<size_t>((i * stride_mf + active) * nq)];
-        T* lw = &ws->lower_value_[static_cast<size_t>((i * stride_mf + active) * nq)];
-        const T du = NormalisedDistance(xi, c, p.upper_widths[off + j]);
-        for (int q = 0; q < nq; ++q) up[q] = T(1.0) - UnitPower(du, 1.0 / layout.levels[q]);
-        if (in_lower) {
-          const T dl = NormalisedDistance(xi, c, p.lower_widths[off + j]);
-          for (int q = 0; q < nq; ++q) lw[q] = T(1.0) - UnitPower(dl, layout.levels[q]);
-          ++active_lower;
-        } else {
-          for (int q = 0; q < nq; ++q) lw[q] = T(0.0);
+        const bool in_lower = dl[j] < T(1.0);
+        if (kPlain || in_lower) {
+          lo_index[nl] = j;
+          lo_dist[nl] = dl[j];
+          nl += in_lower;
         }
-        index[active++] = j;
       }
     }
-    ws->active_count_[i] = active;
-    ws->active_lower_count_[i] = active_lower;
+    up.first[static_cast<size_t>(i)] = start_u;
+    up.count[static_cast<size_t>(i)] = nu - start_u;
+    lo.first[static_cast<size_t>(i)] = start_l;
+    lo.count[static_cast<size_t>(i)] = nl - start_l;
+    any_empty = any_empty || nu == start_u;
+    lower_empty = lower_empty || nl == start_l;
   }
-
-  for (int q = 0; q < nq; ++q) {
-    ws->numerator_[q] = T(0.0);
-    ws->denominator_[q] = T(0.0);
+  up.total = nu;
+  lo.total = nl;
+  if (any_empty) {
+    ++ws->zero_denominators;
+    fill_regressor(T(0.0));
+    return T(0.0);
   }
-  int num_active_rules = 0;
-  bool any_empty = false;
-  for (int i = 0; i < n; ++i) any_empty = any_empty || ws->active_count_[i] == 0;
+  const bool use_lower = !tied && !lower_empty;  // else every lower firing is 0
 
-  // 2. Rules spanned by the active MFs (odometer over inputs, last fastest), prefix products per level.
-  if (!any_empty && n > 0) {
-    for (int q = 0; q < nq; ++q) {
-      ws->prefix_upper_[q] = T(1.0);
-      ws->prefix_lower_[q] = T(1.0);
+  // 2. Memberships 1 - d^p at every level ([slot][level]) and their per-input sums (the denominator
+  //    factorises over inputs).
+  // Both sides' powers in one call (they share the log and exp batches).
+  const T* upper_rows_local[kLocal];
+  const T* lower_rows_local[kLocal];
+  const T** upper_rows = kLevels > 0 ? upper_rows_local : ws->upper_rows_.data();
+  const T** lower_rows = kLevels > 0 ? lower_rows_local : ws->lower_rows_.data();
+  for (int q = nr; q < nq; ++q) upper_rows[q] = lower_rows[q] = ws->ones_row_.data();  // padding lanes
+  {
+    UnitPowerJob<T> jobs[2];
+    int num_jobs = 0;
+    if (!layout.upper_powers.IsIdentity()) jobs[num_jobs++] = {&layout.upper_powers, up_dist, nu, upper_rows};
+    if (use_lower && !layout.lower_powers.IsIdentity()) {
+      jobs[num_jobs++] = {&layout.lower_powers, lo_dist, nl, lower_rows};
     }
-    std::fill(ws->odometer_.begin(), ws->odometer_.end(), 0);
-    int depth = 0;
-    while (true) {
-      // Extend prefix products from `depth` to the last input.
-      for (int i = depth; i < n; ++i) {
-        const int slot = ws->odometer_[i];
-        const T* up = &ws->upper_value_[static_cast<size_t>((i * stride_mf + slot) * nq)];
-        const T* lw = &ws->lower_value_[static_cast<size_t>((i * stride_mf + slot) * nq)];
-        const T* pu = &ws->prefix_upper_[static_cast<size_t>(i * nq)];
-        const T* pl = &ws->prefix_lower_[static_cast<size_t>(i * nq)];
-        T* nu = &ws->prefix_upper_[static_cast<size_t>((i + 1) * nq)];
-        T* nl = &ws->prefix_lower_[static_cast<size_t>((i + 1) * nq)];
+    if (num_jobs > 0) UnitPowers<T, Math>(jobs, num_jobs, ws->power_scratch_.data());
+    if (layout.upper_powers.IsIdentity()) upper_rows[0] = up_dist;  // levels {1}: d itself
+    if (layout.lower_powers.IsIdentity()) lower_rows[0] = lo_dist;
+  }
+  auto memberships = [&](ActiveSide<T>& side, const T* const* rows) {
+    T* value = side.value.data();
+    for (int i = 0; i < n; ++i) {
+      T sum_local[kLocal];
+      T* sum = kLevels > 0 ? sum_local : &side.sum[static_cast<size_t>(i * nq)];
+      for (int q = 0; q < nq; ++q) sum[q] = T(0.0);
+      const int begin = side.first[static_cast<size_t>(i)];
+      const int end = begin + side.count[static_cast<size_t>(i)];
+      for (int s = begin; s < end; ++s) {
         for (int q = 0; q < nq; ++q) {
-          nu[q] = pu[q] * up[q];
-          nl[q] = pl[q] * lw[q];
+          value[s * nq + q] = T(1.0) - rows[q][s];
+          sum[q] += value[s * nq + q];
         }
       }
-      int rule = 0;
-      for (int i = 0; i < n; ++i) {
-        rule += ws->active_index_[static_cast<size_t>(i * stride_mf + ws->odometer_[i])] * layout.rule_stride[i];
+      if (kLevels > 0) {
+        for (int q = 0; q < nq; ++q) side.sum[static_cast<size_t>(i * nq + q)] = sum[q];
       }
-      const T* fu = &ws->prefix_upper_[static_cast<size_t>(n * nq)];
-      const T* fl = &ws->prefix_lower_[static_cast<size_t>(n * nq)];
-      const T& wbar = p.upper_rules[rule];
-      const T& wlow = p.lower_rules[rule];
-      T* ru = &ws->active_rule_upper_[static_cast<size_t>(num_active_rules * nq)];
-      T* rl = &ws->active_rule_lower_[static_cast<size_t>(num_active_rules * nq)];
-      for (int q = 0; q < nq; ++q) {
-        ws->numerator_[q] += fu[q] * wbar + fl[q] * wlow;
-        ws->denominator_[q] += fu[q] + fl[q];
-        ru[q] = fu[q];
-        rl[q] = fl[q];
-      }
-      ws->active_rule_[static_cast<size_t>(num_active_rules++)] = rule;
-      // Advance the odometer.
-      int i = n - 1;
-      while (i >= 0 && ++ws->odometer_[i] == ws->active_count_[i]) {
-        ws->odometer_[i] = 0;
-        --i;
-      }
-      if (i < 0) break;
-      depth = i;
     }
-  }
+  };
+  memberships(up, upper_rows);
+  if (use_lower) memberships(lo, lower_rows);
 
-  // 3. Type reduction: y = sum_q weight_q * N_q / D_q.
+  // 3. Numerators per level: sum over the spanned rules of firing * consequent.
+  T* dyn = ws->level_scratch_.data();  // [ones | t | num | gain] when kLevels == 0
+  T ones_local[kLocal];
+  T* ones = kLevels > 0 ? ones_local : dyn;
+  for (int q = 0; q < nq; ++q) ones[q] = T(1.0);
+  const int* rule_stride = layout.rule_stride.data();
+  auto accumulate = [&](ActiveSide<T>& side, const T* rules) {
+    T t_local[kLocal], num_local[kLocal];
+    T* t = kLevels > 0 ? t_local : dyn + nq;
+    T* num = kLevels > 0 ? num_local : dyn + 2 * nq;
+    for (int q = 0; q < nq; ++q) num[q] = T(0.0);
+    const int first_last = side.first[static_cast<size_t>(n - 1)];
+    const int last_count = side.count[static_cast<size_t>(n - 1)];
+    const int* last_index = side.index.data() + first_last;
+    const T* last_value = side.value.data() + first_last * nq;
+    auto visit = [&](int base, const T* prefix) {
+      for (int q = 0; q < nq; ++q) t[q] = T(0.0);
+      for (int s = 0; s < last_count; ++s) {
+        const T& w = rules[base + last_index[s]];
+        const T* v = last_value + s * nq;
+        for (int q = 0; q < nq; ++q) t[q] += v[q] * w;
+      }
+      for (int q = 0; q < nq; ++q) num[q] += prefix[q] * t[q];
+    };
+    ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, ones, 0, ws->prefix_.data(), visit);
+    for (int q = 0; q < nq; ++q) side.numerator[static_cast<size_t>(q)] = num[q];
+  };
+  accumulate(up, p.upper_rules);
+  if (use_lower) accumulate(lo, p.lower_rules);
+
+  // 4. Type reduction: y = sum_q weight_q * N_q / D_q, D_q = prod_i sum_upper_iq + prod_i sum_lower_iq.
+  //    gain_q = weight_q / D_q is kept for the regressor.
+  T gain_local[kLocal];
+  T* gain = kLevels > 0 ? gain_local : dyn + 3 * nq;
   T y = T(0.0);
-  for (int q = 0; q < nq; ++q) {
-    if (ws->denominator_[q] == T(0.0)) {
-      ++ws->zero_denominators;
-      ws->denominator_[q] = T(0.0);
+  bool zero_denominator = false;
+  for (int q = nr; q < nq; ++q) gain[q] = T(0.0);
+  for (int q = 0; q < nr; ++q) {
+    T denominator = up.sum[static_cast<size_t>(q)];
+    for (int i = 1; i < n; ++i) denominator *= up.sum[static_cast<size_t>(i * nq + q)];
+    T numerator = up.numerator[static_cast<size_t>(q)];
+    if (use_lower) {
+      T dl = lo.sum[static_cast<size_t>(q)];
+      for (int i = 1; i < n; ++i) dl *= lo.sum[static_cast<size_t>(i * nq + q)];
+      denominator += dl;
+      numerator += lo.numerator[static_cast<size_t>(q)];
+    }
+    if (denominator == T(0.0)) {  // only by underflow: every active MF has U > 0
+      zero_denominator = true;
+      gain[q] = T(0.0);
       continue;
     }
-    y += layout.level_weight[q] * ws->numerator_[q] / ws->denominator_[q];
+    gain[q] = layout.level_weight[static_cast<size_t>(q)] / denominator;
+    y += gain[q] * numerator;
+    // T1: the tied lower half doubles both sums; the regressor splits dy/dw evenly between the two halves.
+    if (tied) gain[q] *= 0.5;
   }
+  if (zero_denominator) ++ws->zero_denominators;
 
+  // 5. Regressor: xi_l = sum_q gain_q * firing_lq, written for the spanned rules only.
   if (regressor != nullptr) {
-    std::fill(regressor->upper.begin(), regressor->upper.end(), T(0.0));
-    std::fill(regressor->lower.begin(), regressor->lower.end(), T(0.0));
-    for (int r = 0; r < num_active_rules; ++r) {
-      const int rule = ws->active_rule_[static_cast<size_t>(r)];
-      const T* ru = &ws->active_rule_upper_[static_cast<size_t>(r * nq)];
-      const T* rl = &ws->active_rule_lower_[static_cast<size_t>(r * nq)];
-      T xu = T(0.0), xl = T(0.0);
-      for (int q = 0; q < nq; ++q) {
-        if (ws->denominator_[q] == T(0.0)) continue;
-        const T g = layout.level_weight[q] / ws->denominator_[q];
-        xu += g * ru[q];
-        xl += g * rl[q];
-      }
-      regressor->upper[static_cast<size_t>(rule)] = xu;
-      regressor->lower[static_cast<size_t>(rule)] = xl;
+    fill_regressor(T(0.0));
+    auto spread = [&](const ActiveSide<T>& side, T* out) {
+      const int first_last = side.first[static_cast<size_t>(n - 1)];
+      const int last_count = side.count[static_cast<size_t>(n - 1)];
+      const int* last_index = side.index.data() + first_last;
+      const T* last_value = side.value.data() + first_last * nq;
+      auto visit = [&](int base, const T* prefix) {
+        for (int s = 0; s < last_count; ++s) {
+          const T* v = last_value + s * nq;
+          T xi = prefix[0] * v[0];
+          for (int q = 1; q < nq; ++q) xi += prefix[q] * v[q];
+          out[base + last_index[s]] = xi;
+        }
+      };
+      ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, gain, 0, ws->prefix_.data(), visit);
+    };
+    spread(up, regressor->upper.data());
+    if (tied) {
+      std::copy(regressor->upper.begin(), regressor->upper.end(), regressor->lower.begin());
+    } else if (use_lower) {
+      spread(lo, regressor->lower.data());
     }
   }
   return y;
 }
+
+// Dispatch on the lanes of the level arrays: fixed-size kernels up to 8 distinct levels (T1/T2: 1, one T3
+// slice with al < au: 2, default T3: 6 padded to 8), the general one otherwise.
+template <typename T, typename Math>
+T EvaluateFlsWith(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+                  FlsRegressor<T>* regressor) {
+  switch (LevelLanes(layout.NumLevels())) {
+    case 1: return EvaluateKernel<T, 1, Math>(layout, p, x, ws, regressor);
+    case 2: return EvaluateKernel<T, 2, Math>(layout, p, x, ws, regressor);
+    case 4: return EvaluateKernel<T, 4, Math>(layout, p, x, ws, regressor);
+    case 8: return EvaluateKernel<T, 8, Math>(layout, p, x, ws, regressor);
+    default: return EvaluateKernel<T, 0, Math>(layout, p, x, ws, regressor);
+  }
+}
+
+}  // namespace fls_internal
+
+// y of the FLS at x (one value per input); fills *regressor when given. Any scalar (ceres::Jet for
+// identification); see the top of this file for what is computed.
+template <typename T>
+T EvaluateFls(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+              FlsRegressor<T>* regressor = nullptr) {
+  // Jets (and other scalars) use the general-level kernel only: it keeps compile times down and the cost of a
+  // Jet evaluation is in its derivative arithmetic, not in loop overhead.
+  return fls_internal::EvaluateKernel<T, 0, StdBatchMath>(layout, p, x, ws, regressor);
+}
+
+// The double overload (chosen over the template for double arguments): the same kernel, compiled in
+// fls_evaluator.cpp for AVX2 / AVX-512 where the CPU has them, with vectorised log and exp.
+double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
+                   FlsWorkspace<double>* ws, FlsRegressor<double>* regressor = nullptr);
 
 // Convenience for double evaluation of one model: owns the layout, flat parameters and a workspace.
 // Not thread-safe; make one per thread (the model itself is shared read-only).

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "t3tune/fuzzy/fls_model.hpp"
+#include "t3tune/fuzzy/unit_power.hpp"
 
 namespace t3tune {
 
@@ -18,6 +19,8 @@ struct FlsLayout {
   // Distinct levels appearing in the slices, with y = sum_q level_weight[q] * N_q / D_q.
   std::vector<double> levels;
   std::vector<double> level_weight;  // sum of occurrences of levels[q] divided by S = sum_k (al_k + au_k)
+  // The powers the memberships need at those levels: du^(1/a_q) (upper) and dl^(a_q) (lower).
+  UnitPowerPlan upper_powers, lower_powers;
 
   explicit FlsLayout(const FlsModel& model);
   FlsLayout() = default;

@@ -3,31 +3,24 @@
 //   du = min(1, |x - c| / wu),  U_a = 1 - du^(1/a)
 //   dl = min(1, |x - c| / wl),  L_a = 1 - dl^a
 //
-// At x == c the value is 1 and the derivative is taken as 0 (no NaN from |.| or pow at 0).
+// x is NOT clamped here (the evaluator clamps inputs to the centre range first). At x == c the value is 1
+// and the derivative is taken as 0 (no NaN from |.| or pow at 0). A NaN x gives NaN.
+// These scalar functions are for plots and tests; EvaluateFls computes the same numbers with a prebuilt
+// UnitPowerPlan for every level at once.
 #pragma once
 
-#include <cmath>
+#include "t3tune/fuzzy/unit_power.hpp"
 
 namespace t3tune {
 
-// d^p for d in [0, 1], p > 0, with d == 0 -> 0 and zero derivative (avoids 0 * inf in autodiff).
-template <typename T>
-inline T UnitPower(const T& d, double p) {
-  using std::pow;
-  if (!(d > T(0.0))) return T(0.0);
-  if (p == 1.0) return d;
-  if (p == 2.0) return d * d;
-  return pow(d, p);
-}
-
-// Normalised distance min(1, |x - c| / w); exactly 0 at the centre with zero derivative.
+// Normalised distance min(1, |x - c| / w); exactly 0 at the centre with zero derivative; NaN stays NaN.
 template <typename T>
 inline T NormalisedDistance(const T& x, const T& c, const T& w) {
   T diff = x - c;
   if (diff == T(0.0)) return T(0.0);
   if (diff < T(0.0)) diff = -diff;
   T d = diff / w;
-  return d < T(1.0) ? d : T(1.0);
+  return d > T(1.0) ? T(1.0) : d;
 }
 
 template <typename T>

@@ -41,6 +41,23 @@ struct ChainedPlant {
     return T(0.0);
   }
 
+  // F(zd + e) - F(zd) without forming z, so the difference keeps full precision when zd3 is large
+  // (the case study: z1e + z2e (z2 + z2d) + z3e, SPEC section 1).
+  template <typename T>
+  T FDifference(const T* zd, const T* e) const {
+    using std::sin;
+    using std::tanh;
+    switch (function) {
+      case PlantFunction::kCaseStudy: return e[0] + e[1] * (2.0 * zd[1] + e[1]) + e[2];
+      case PlantFunction::kMild: {
+        const T z[3] = {zd[0] + e[0], zd[1] + e[1], zd[2] + e[2]};
+        return F(z) - F(zd);
+      }
+      case PlantFunction::kZero: return T(0.0);
+    }
+    return T(0.0);
+  }
+
   double D(double t) const {
     return disturbance == Disturbance::kCaseStudy ? std::sin(0.1 * M_PI * t) : 0.0;
   }

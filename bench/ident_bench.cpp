@@ -1,0 +1,132 @@
+// Identification speed: fit a T3 FLS (2 inputs x 5 MFs, K = 3: 30 shape + 50 consequent = 80 parameters)
+// to 10 000 samples of sin(x1) + 0.5 x2^2 - 0.3 x1 x2 on [-2, 2]^2, with the library's automatic derivatives
+// (Jets seeded on the MFs each sample touches + the exact regressor for the consequents) and with Ceres'
+// forward differences of the same residuals, in the same run. Prints fit time, iterations, the RMSE on a
+// clean 101 x 101 test grid, residual/Jacobian evaluation rates, and the ratios.
+// Reference for scale (issue 4): scipy least_squares (trf, 2-point) ~28 s at test RMSE 0.012.
+// Both problems are fitted: "varpro" (consequents projected out, Ceres over the 30 MF parameters; the
+// default) and "joint" (all 80 parameters). Options as identify's defaults, function tolerance 1e-3.
+//
+//   build-*/bench/ident_bench [--threads N]
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/ident/gaussian_sampler.hpp"
+#include "t3tune/ident/ident_data.hpp"
+#include "t3tune/ident/identify.hpp"
+
+namespace {
+
+using t3tune::FlsModel;
+
+double Target(double a, double b) { return std::sin(a) + 0.5 * b * b - 0.3 * a * b; }
+
+t3tune::IdentData MakeData(int count, std::uint64_t seed) {
+  t3tune::GaussianSampler rng(seed);
+  t3tune::IdentData d;
+  d.source = "bench";
+  d.input_names = {"x1", "x2"};
+  for (int k = 0; k < count; ++k) {
+    const double a = rng.Uniform(-2.0, 2.0), b = rng.Uniform(-2.0, 2.0);
+    d.x.push_back(a);
+    d.x.push_back(b);
+    d.y.push_back(Target(a, b));
+    d.t.push_back(1e-3 * k);
+    d.validation.push_back(0);
+  }
+  d.z3 = d.z3_smooth = d.z2 = d.u1 = std::vector<double>(static_cast<size_t>(count), 0.0);
+  d.Finalise();
+  return d;
+}
+
+double TestRmse(const FlsModel& m) {
+  t3tune::FlsEvaluator eval(m);
+  double sq = 0.0;
+  int n = 0;
+  for (int i = 0; i <= 100; ++i) {
+    for (int j = 0; j <= 100; ++j) {
+      const double x[2] = {-2.0 + 0.04 * i, -2.0 + 0.04 * j};
+      const double e = eval.Evaluate(x) - Target(x[0], x[1]);
+      sq += e * e;
+      ++n;
+    }
+  }
+  return std::sqrt(sq / n);
+}
+
+struct Row {
+  std::string name;
+  double seconds = 0.0, cpu_seconds = 0.0, rmse = 0.0, initial_rmse = 0.0, residual_rate = 0.0, jacobian_rate = 0.0;
+  int iterations = 0;
+  std::string termination;
+};
+
+Row Fit(const t3tune::IdentData& d, bool projection, t3tune::IdentDerivatives derivatives, int threads) {
+  t3tune::IdentifyOptions o;
+  o.type = t3tune::FlsType::kT3;
+  o.inputs = d.input_names;
+  o.mfs = {5};
+  o.derivatives = derivatives;
+  o.variable_projection = projection;
+  o.num_threads = threads;
+  o.split.validation_every = 0;
+  o.max_iterations = 100;
+  o.function_tolerance = 1e-3;  // stop when an iteration improves the cost by less than 0.1 %
+  t3tune::IdentifySummary s;
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const FlsModel m = t3tune::FitIdentData(d, o, &s);
+  Row r;
+  r.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.name = std::string(projection ? "varpro" : "joint") + " " + t3tune::IdentDerivativesToString(derivatives);
+  r.rmse = TestRmse(m);
+  r.initial_rmse = s.initial_train_rmse;
+  r.iterations = static_cast<int>(s.solver.iterations.size()) - 1;
+  r.termination = ceres::TerminationTypeToString(s.solver.termination_type);
+  const double samples = static_cast<double>(s.num_train);
+  r.residual_rate = s.solver.num_residual_evaluations * samples / s.solver.residual_evaluation_time_in_seconds;
+  r.jacobian_rate = s.solver.num_jacobian_evaluations * samples / s.solver.jacobian_evaluation_time_in_seconds;
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int threads = 1;
+  for (int a = 1; a + 1 < argc; ++a) {
+    if (std::strcmp(argv[a], "--threads") == 0) threads = std::atoi(argv[a + 1]);
+  }
+  const t3tune::IdentData d = MakeData(10000, 2024);
+  std::printf("ident_bench: T3, 2 inputs x 5 MFs (80 parameters), 10000 samples, %d thread(s)\n", threads);
+  std::printf("(resid/s and jac rows/s: sample residuals and Jacobian rows per second inside Ceres' evaluations)\n");
+  std::printf("%-18s %9s %9s %6s %-16s %10s %13s %12s %12s\n", "problem, jacobian", "fit [s]", "cpu [s]", "iters", "termination",
+              "test RMSE", "LS-start RMSE", "resid/s", "jac rows/s");
+  const Row rows[4] = {Fit(d, true, t3tune::IdentDerivatives::kAutomatic, threads),
+                       Fit(d, true, t3tune::IdentDerivatives::kNumeric, threads),
+                       Fit(d, false, t3tune::IdentDerivatives::kAutomatic, threads),
+                       Fit(d, false, t3tune::IdentDerivatives::kNumeric, threads)};
+  for (const Row& r : rows) {
+    std::printf("%-18s %9.3f %9.3f %6d %-16s %10.5f %13.5f %12.3g %12.3g\n", r.name.c_str(), r.seconds,
+                r.cpu_seconds, r.iterations,
+                r.termination.c_str(), r.rmse, r.initial_rmse, r.residual_rate, r.jacobian_rate);
+  }
+  std::printf("varpro: automatic vs numeric fit time %.1fx, Jacobian rows/s %.1fx\n", rows[1].seconds / rows[0].seconds,
+              rows[0].jacobian_rate / rows[1].jacobian_rate);
+  std::printf("joint:  automatic vs numeric fit time %.1fx, Jacobian rows/s %.1fx\n", rows[3].seconds / rows[2].seconds,
+              rows[2].jacobian_rate / rows[3].jacobian_rate);
+  std::printf("varpro vs joint (automatic): fit time %.1fx\n", rows[2].seconds / rows[0].seconds);
+  for (int k : {0, 2}) {
+    std::printf("%s vs scipy least_squares (28 s, RMSE 0.012, issue 4): %.0fx by wall time, %.0fx by CPU time, "
+                "RMSE %.4f\n",
+                rows[k].name.c_str(), 28.0 / rows[k].seconds, 28.0 / rows[k].cpu_seconds, rows[k].rmse);
+  }
+  std::printf("(wall time is only meaningful on an otherwise idle machine; CPU time is the process's, all threads)\n");
+  return 0;
+}

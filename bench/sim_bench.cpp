@@ -1,0 +1,129 @@
+// Closed-loop rollout cost (issue 3): seconds per rollout for RK4 and CVODE (T = 10 s, Ts = dt = 1e-3, default
+// preset with its T3 K = 3 estimator), right-hand-side evaluations per rollout, the ratio
+//   rollout time / (evaluations x isolated right-hand-side cost)
+// (how much a rollout costs beyond its RHS calls: controller, FLS, integrator bookkeeping), and heap
+// allocations per control step, counted by overriding operator new in this program.
+// Prints a table; every number is measured in this run. Usage: sim_bench [repeats]
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "t3tune/control/controller.hpp"
+#include "t3tune/sim/error_dynamics.hpp"
+#include "t3tune/sim/reference.hpp"
+#include "t3tune/sim/rollout.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace t3tune {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+template <typename F>
+double MinTime(int repeats, F f) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, Seconds(a, std::chrono::steady_clock::now()));
+  }
+  return best;
+}
+
+volatile double g_sink = 0.0;
+
+// The RHS alone, on states and times like a rollout's (t advancing by dt / 2, the RK4 stage spacing).
+double IsolatedRhsSeconds(int repeats) {
+  const ChainedPlant plant;
+  const int n = 2000000;
+  const double u[2] = {0.3, -0.1};
+  const double t = MinTime(repeats, [&] {
+    double x[4] = {0.1, 0.0, 0.2, 1.0}, dx[4];
+    double acc = 0.0;
+    for (int k = 0; k < n; ++k) {
+      ErrorDynamics(plant, 5e-4 * (k % 20000), x, u, 0.0, dx);
+      acc += dx[2];
+      x[2] = 0.2 + 1e-9 * dx[2];
+    }
+    g_sink = acc;
+  });
+  return t / n;
+}
+
+double ControllerStepSeconds(const ControllerConfig& c, int repeats) {
+  ControllerState st(c);
+  ControllerWorkspace ws(c);
+  const ChainedPlant plant;
+  const int n = 200000;
+  const double t = MinTime(repeats, [&] {
+    st.Reset(c);
+    for (int k = 0; k < n; ++k) {
+      ControllerInput in;
+      in.t = 1e-3 * (k % 10000);
+      in.ref = Reference::Sample(plant, in.t, 1.0);
+      in.z[0] = in.ref.zd[0] + 0.5;
+      in.z[1] = in.ref.zd[1] + 0.01;
+      in.z[2] = in.ref.zd[2] + 0.3 * std::sin(1e-3 * k);
+      g_sink = Step(c, in, &st, &ws).u[0];
+    }
+  });
+  return t / n;
+}
+
+}  // namespace
+}  // namespace t3tune
+
+int main(int argc, char** argv) {
+  using namespace t3tune;
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const ControllerConfig config = MakeControllerConfig(ControllerPreset::kDefault);
+  const double rhs = IsolatedRhsSeconds(repeats);
+  const double step = ControllerStepSeconds(config, repeats);
+  ControllerConfig no_fls = config;
+  no_fls.parts.estimator = false;
+  const double step_no_fls = ControllerStepSeconds(no_fls, repeats);
+  std::printf("sim_bench: default preset, T3 K = 3 estimator (%d rules), case study, T = 10 s, Ts = dt = 1e-3, "
+              "min of %d runs\n", config.estimator.layout.num_rules, repeats);
+  std::printf("  isolated RHS call            %8.1f ns\n", 1e9 * rhs);
+  std::printf("  isolated controller Step     %8.1f ns   (%.1f ns with the estimator off)\n", 1e9 * step,
+              1e9 * step_no_fls);
+  std::printf("  %-6s %11s %10s %10s %17s %22s %12s %8s\n", "", "s/rollout", "RHS evals", "RHS share",
+              "time/(evals*RHS)", "time/(evals*RHS+N*Step)", "allocs/step", "rmse");
+  for (Integrator integrator : {Integrator::kRk4, Integrator::kCvode}) {
+    Scenario s;
+    s.integrator = integrator;
+    RolloutWorkspace ws(config);
+    RolloutResult r = Simulate(config, s, &ws);  // warm-up: creates the CVODE memory once
+    const double t = MinTime(repeats, [&] { r = Simulate(config, s, &ws); });
+    const long before = g_allocations.load();
+    Simulate(config, s, &ws);
+    const long allocations = g_allocations.load() - before;
+    const double ideal = static_cast<double>(r.rhs_evaluations) * rhs;
+    const double with_steps = ideal + s.NumSteps() * step;
+    std::printf("  %-6s %11.5f %10ld %9.1f%% %17.2f %22.2f %12.4f %8.4f\n", IntegratorToString(integrator), t,
+                r.rhs_evaluations, 100.0 * ideal / t, t / ideal, t / with_steps,
+                static_cast<double>(allocations) / s.NumSteps(), r.metrics.tracking_rmse);
+  }
+  std::printf("  (N = 10^4 controller Steps cost %.2f ms per rollout at the isolated cost)\n", 1e3 * step * 10000);
+  return 0;
+}

@@ -1,0 +1,118 @@
+// The controller's immutable parameters: which parts are on, how they are composed, the gains, the FLS
+// estimator and the sampling. Shared read-only between threads; the per-run numbers live in ControllerState.
+//
+//   ControllerConfig c = MakeControllerConfig(ControllerPreset::kDefault);
+//   c.gains.Set("eta", 0.05);
+//   c.SetEstimatorModel(ReadModelFile("identified.json"));   // seed the estimator with an identified model
+//   std::string why;
+//   if (!c.IsValid(&why)) ...                                  // "ControllerConfig::u_max = 0; must be > 0"
+//
+// Presets (docs/controller.md explains both):
+//   paper   - the literal composition of the paper: u1 = u1d + u_op + u_c, u2 = u2d + u_c (paper (5)/(55)),
+//             u_op single-input through u1 (paper (27)), compensator on sigma1 = e2 + e3 with Table 1's gains
+//             (s/m = 2, delta = 0.001, eta = 0.1, eps = 0.001), adaptation driven by sigma1 with mu = 0.1.
+//   default - the composition designed here (see docs/controller.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "t3tune/control/controller_gains.hpp"
+#include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/fuzzy/fls_layout.hpp"
+#include "t3tune/fuzzy/fls_model.hpp"
+
+namespace t3tune {
+
+enum class ControllerPreset { kPaper, kDefault };
+const char* ControllerPresetToString(ControllerPreset p);  // "paper", "default"
+bool StringToControllerPreset(const std::string& name, ControllerPreset* p);
+
+// Signals the controller can compute from what it sees; the estimator's inputs are chosen by the model's
+// input names (an FLS input named "e3" reads e3 = z3 - z3d, measured).
+enum class ControllerSignal { kE1, kE2, kE3, kZ1, kZ2, kZ3, kSigma1, kSigma1Dot };
+const char* ControllerSignalToString(ControllerSignal s);  // "e1", ..., "z3", "sigma1", "sigma1_dot"
+bool StringToControllerSignal(const std::string& name, ControllerSignal* s);
+
+// What the FLS estimates. kErrorDynamics: Delta = F(z) - F(zd) + d (SPEC section 1, the default).
+// kPlant: F(z) + d, as an identified model of a log does; Delta_hat = FLS - F(zd), F(zd) = zd3' - zd2 * u1d.
+enum class EstimatorTarget { kErrorDynamics, kPlant };
+const char* EstimatorTargetToString(EstimatorTarget t);  // "error_dynamics", "plant"
+bool StringToEstimatorTarget(const std::string& name, EstimatorTarget* t);
+
+// The error signal s of the adaptation law w <- w + mu * s * xi * Ts (SPEC section 3).
+// kSlidingVariable: sigma1 (the paper). kPredictionError: e3 - e3_hat of the controller's own e3 observer.
+// kTrackingError: (P e)_3, the Lyapunov-based law.
+enum class AdaptationSignal { kSlidingVariable, kPredictionError, kTrackingError };
+const char* AdaptationSignalToString(AdaptationSignal s);  // "sliding_variable", "prediction_error", "tracking_error"
+bool StringToAdaptationSignal(const std::string& name, AdaptationSignal* s);
+
+// Which inputs the optimal (Sontag) law uses: both (multi-input, b is a 1x2 row) or u1 only (paper (27)).
+enum class OptimalInputs { kBoth, kU1 };
+const char* OptimalInputsToString(OptimalInputs o);  // "both", "u1"
+bool StringToOptimalInputs(const std::string& name, OptimalInputs* o);
+
+// Where the compensator output u_c goes: the channel it acts on. With couple_u1 (paper (5)/(55)) a
+// compensator on u2 is also added to u1.
+enum class CompensatorChannel { kU1, kU2 };
+const char* CompensatorChannelToString(CompensatorChannel c);  // "u1", "u2"
+bool StringToCompensatorChannel(const std::string& name, CompensatorChannel* c);
+
+// How sigma1' is obtained from measured signals. kFiltered: first-order filtered backward difference of the
+// measured sigma1 (time constant deriv_tau). kModel: c . e_hat', the error dynamics with Delta_hat and the
+// inputs currently applied.
+enum class SigmaDotSource { kFiltered, kModel };
+const char* SigmaDotSourceToString(SigmaDotSource s);  // "filtered", "model"
+bool StringToSigmaDotSource(const std::string& name, SigmaDotSource* s);
+
+// Which parts are on (SPEC section 4: each can be switched off).
+struct ControllerParts {
+  bool feedforward = true;   // u = ud + ...
+  bool optimal = true;       // Sontag/HJB law
+  bool compensator = true;   // integral terminal sliding mode
+  bool estimator = true;     // use Delta_hat (off: Delta_hat = 0)
+  bool adaptation = true;    // adapt the FLS consequents online (off: fixed, e.g. identified, model)
+  bool saturation = true;    // |u_i| <= u_max
+};
+
+// The FLS used as estimator, with its structure precomputed and its inputs resolved to controller signals.
+// The consequents stored here are the initial values; the adapted ones live in ControllerState.
+struct EstimatorModel {
+  FlsModel model;
+  FlsLayout layout;
+  FlsFlatParameters flat;  // centres and widths are read from here; rules are the initial consequents
+  std::vector<ControllerSignal> inputs;
+
+  EstimatorModel();
+  // Throws InputError when an input name is not a ControllerSignal or the model is invalid.
+  explicit EstimatorModel(const FlsModel& m);
+};
+
+// The estimator of the presets: T3, K = 3 default slices, inputs (e1, e3), 5 MFs each on [-2, 2],
+// zero consequents.
+FlsModel DefaultEstimatorModel(FlsType type = FlsType::kT3);
+
+struct ControllerConfig {
+  ControllerPreset preset = ControllerPreset::kDefault;
+  ControllerParts parts;
+  ControllerGains gains;
+  OptimalInputs optimal_inputs = OptimalInputs::kBoth;
+  CompensatorChannel compensator_channel = CompensatorChannel::kU1;
+  bool couple_u1 = false;            // paper (5)/(55): u1 also receives the u2 compensator
+  bool compensator_zeta = false;     // include the zeta' term of paper (54) (zeta from the measured sigma1')
+  bool anti_windup = true;           // freeze the compensator integrator while its channel saturates outward
+  SigmaDotSource sigma_dot_source = SigmaDotSource::kModel;
+  AdaptationSignal adaptation_signal = AdaptationSignal::kPredictionError;
+  EstimatorTarget estimator_target = EstimatorTarget::kErrorDynamics;
+  EstimatorModel estimator;
+  double ts = 1e-3;     // control period [s]; the inputs are held over it
+  double u_max = 10.0;  // symmetric limit |u_i| <= u_max
+
+  void SetEstimatorModel(const FlsModel& m) { estimator = EstimatorModel(m); }
+  // "ControllerConfig::ts = 0; must be > 0", gain bounds, estimator validity.
+  bool IsValid(std::string* why) const;
+};
+
+ControllerConfig MakeControllerConfig(ControllerPreset preset);
+
+}  // namespace t3tune

@@ -1,0 +1,219 @@
+// d^p for normalised distances d in [0, 1] at exponents p > 0 known in advance (the slice levels a and their
+// inverses 1/a of SPEC section 2), written once for any scalar (double, ceres::Jet).
+//
+//   UnitPowerPlan plan({0.2, 0.4, 0.5, 0.7, 0.8, 1.0});   // built once, e.g. by FlsLayout
+//   std::vector<double> scratch(UnitPowerScratchSize(plan, count));
+//   const double* rows[6];
+//   UnitPowerJob<double> job{&plan, d, count, rows};
+//   UnitPowers(&job, 1, scratch.data());        // rows[q][m] = d[m]^p_q
+//
+// Why a plan: pow() dominated the evaluator (six levels, two footprint sides, every active MF). The plan
+// builds each exponent, once, from the cheapest pieces:
+// - an integer n <= 8: products (d^5 = d^2 * d^3);
+// - the sum of two exponents already built: one product (0.4 = 0.2 + 0.2, 0.7 = 0.2 + 0.5, 2.5 = 2 + 0.5);
+// - otherwise exp(p * log d), log d computed once per distance; when no exponent needs a log, quarters come
+//   from square roots instead (0.5 = sqrt d, 0.25 = sqrt sqrt d).
+// With the default T3 levels that is one log, two exps and a few products per distance and footprint side,
+// instead of six pow() calls. Every route agrees with pow() to 1e-14 relative or 1e-16 absolute (exp(p log d)
+// loses relative accuracy as |p log d| grows, only for powers far below what 1 - d^p resolves).
+// The logs of a call run as one batch, then all its exps as one (vectorised in the double evaluator).
+// d == 0 (an input exactly at a centre) gives 0 with zero derivative, as SPEC section 2 asks, so a Jet never
+// meets log(0) or 0 * inf.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+namespace t3tune {
+
+class UnitPowerPlan {
+ public:
+  // A row of UnitPowers' scratch: d itself (zeros replaced by 1), an exp result, or another op's result.
+  // UnitPowers keeps the exp rows of all its jobs together so that one Exp batch covers them.
+  struct Row {
+    enum class Block { kDistance, kExp, kOther };
+    Block block = Block::kDistance;
+    int index = 0;  // row within the block
+  };
+  struct Op {
+    enum class Kind { kExp, kSqrt, kProduct };
+    Kind kind = Kind::kExp;
+    Row dest, a, b;         // result; operands (kSqrt uses a, kProduct a * b)
+    double exponent = 1.0;  // the power of d this op produces
+  };
+
+  UnitPowerPlan() = default;
+  explicit UnitPowerPlan(const std::vector<double>& exponents);
+
+  int NumOutputs() const { return static_cast<int>(output_row_.size()); }
+  int NumExp() const { return num_exp_; }
+  int NumOther() const { return static_cast<int>(ops_.size()) - num_exp_; }
+  // Rows of scratch per distance: d, log d, one per op.
+  int NumRows() const { return static_cast<int>(ops_.size()) + 2; }
+  // The single exponent 1 (levels {1}: T1, T2): d itself, no work.
+  bool IsIdentity() const {
+    return ops_.empty() && output_row_.size() == 1 && output_row_[0].block == Row::Block::kDistance;
+  }
+  const std::vector<Op>& ops() const { return ops_; }                 // exp ops first, then dependency order
+  const std::vector<Row>& output_row() const { return output_row_; }  // the row holding d^p_q
+
+ private:
+  struct Node {  // an exponent being planned; operands are node indices, node 0 is d itself
+    Op::Kind kind;
+    int a, b;
+    double exponent;
+  };
+  int Find(double p) const;
+  int Build(double p);
+  int Add(Node node);
+
+  std::vector<Node> nodes_;
+  std::vector<Op> ops_;
+  std::vector<Row> output_row_;
+  int num_exp_ = 0;
+  bool use_log_ = false;
+};
+
+// Batches are padded to whole chunks of kUnitPowerChunk values (the vector kernels then run no scalar tail).
+constexpr int kUnitPowerChunk = 8;
+inline int PaddedCount(int count) { return (count + kUnitPowerChunk - 1) / kUnitPowerChunk * kUnitPowerChunk; }
+
+// log and exp over a batch of PaddedCount(count) values (in == out allowed; the padding is overwritten).
+// StdBatchMath is the policy UnitPowers uses by default: the C library, or ceres' Jet functions by ADL.
+struct StdBatchMath {
+  template <typename T>
+  static void Log(const T* in, int count, T* out) {
+    using std::log;
+    for (int m = 0; m < count; ++m) out[m] = log(in[m]);
+  }
+  template <typename T>
+  static void Exp(const T* in, int count, T* out) {
+    using std::exp;
+    for (int m = 0; m < count; ++m) out[m] = exp(in[m]);
+  }
+};
+// Vectorised double batches (batch_math.cpp): polynomial kernels on CPUs with AVX2 + FMA or AVX-512, the C
+// library elsewhere. The double evaluator inlines the same kernels (fls_evaluator.cpp).
+void BatchLog(const double* in, int count, double* out);  // in > 0
+void BatchExp(const double* in, int count, double* out);  // underflows to 0 below about -745
+
+// Scratch values UnitPowers needs for up to max_count distances.
+inline int UnitPowerScratchSize(const UnitPowerPlan& plan, int max_count) {
+  return PaddedCount(max_count) * plan.NumRows();
+}
+
+// r[m] = f(m) for m < n (a multiple of kUnitPowerChunk), in fixed-size chunks: the compiler turns each chunk
+// into straight vector code, and since a chunk is read before it is written, r may alias f's inputs.
+template <typename T, typename F>
+inline void FillChunks(T* r, int n, F&& f) {
+  for (int c = 0; c < n; c += kUnitPowerChunk) {
+    T chunk[kUnitPowerChunk];
+    for (int k = 0; k < kUnitPowerChunk; ++k) chunk[k] = f(c + k);
+    for (int k = 0; k < kUnitPowerChunk; ++k) r[c + k] = chunk[k];
+  }
+}
+
+// One batch of distances for one plan. UnitPowers sets out[q] to the row of d^p_q: out[q][m] = d[m]^p_q.
+template <typename T>
+struct UnitPowerJob {
+  const UnitPowerPlan* plan = nullptr;
+  const T* d = nullptr;  // PaddedCount(count) finite values; those past count are ignored
+  int count = 0;
+  const T** out = nullptr;  // plan->NumOutputs() pointers, into the scratch
+};
+
+// Runs several jobs with one log batch and one exp batch for all of them: a batch of 8 values is bound by
+// the latency of the polynomial, so two sides share the wait. scratch: the sum over the jobs of
+// UnitPowerScratchSize(plan, count). Op-major: each op runs over a whole padded row, so the plan is read once
+// per call, not per distance. Math supplies the batches (StdBatchMath, or the double evaluator's kernels).
+template <typename T, typename Math = StdBatchMath>
+void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
+  using std::sqrt;
+  using Kind = UnitPowerPlan::Op::Kind;
+  int total = 0, exp_total = 0;
+  for (int j = 0; j < num_jobs; ++j) {
+    total += PaddedCount(jobs[j].count);
+    exp_total += jobs[j].plan->NumExp() * PaddedCount(jobs[j].count);
+  }
+  // scratch: d of every job (zeros replaced by 1) | log d of every job | exp rows of every job | other rows.
+  T* const safe = scratch;
+  T* const logs = safe + total;
+  T* const exps = logs + total;
+  T* const others = exps + exp_total;
+  {
+    // Zeros become 1 so that log and sqrt stay finite (Jets too); the results are fixed up at the end. The
+    // padding past count reads whatever finite values d holds there (see UnitPowerJob).
+    T* safe_j = safe;
+    for (int j = 0; j < num_jobs; ++j) {
+      const T* d = jobs[j].d;
+      FillChunks(safe_j, PaddedCount(jobs[j].count), [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
+      safe_j += PaddedCount(jobs[j].count);
+    }
+  }
+  if (exp_total > 0) {
+    Math::Log(safe, total, logs);
+    const T* logs_j = logs;
+    T* exps_j = exps;
+    for (int j = 0; j < num_jobs; ++j) {
+      const int stride = PaddedCount(jobs[j].count);
+      const UnitPowerPlan::Op* ops = jobs[j].plan->ops().data();
+      for (int k = 0; k < jobs[j].plan->NumExp(); ++k) {
+        const double p = ops[k].exponent;
+        FillChunks(exps_j + k * stride, stride, [&](int m) { return T(p * logs_j[m]); });
+      }
+      logs_j += stride;
+      exps_j += jobs[j].plan->NumExp() * stride;
+    }
+    Math::Exp(exps, exp_total, exps);
+  }
+  T* safe_j = safe;
+  T* exps_j = exps;
+  T* others_j = others;
+  for (int j = 0; j < num_jobs; ++j) {
+    const UnitPowerPlan& plan = *jobs[j].plan;
+    const int count = jobs[j].count;
+    const int stride = PaddedCount(count);
+    T* const block[3] = {safe_j, exps_j, others_j};  // indexed by Row::Block
+    auto row = [&](const UnitPowerPlan::Row& r) { return block[static_cast<int>(r.block)] + r.index * stride; };
+    const UnitPowerPlan::Op* ops = plan.ops().data();
+    const int num_ops = static_cast<int>(plan.ops().size());
+    for (int k = plan.NumExp(); k < num_ops; ++k) {
+      const UnitPowerPlan::Op& op = ops[k];
+      T* r = row(op.dest);
+      const T* ra = row(op.a);
+      if (op.kind == Kind::kSqrt) {
+        FillChunks(r, stride, [&](int m) { return T(sqrt(ra[m])); });
+      } else {
+        const T* rb = row(op.b);
+        FillChunks(r, stride, [&](int m) { return T(ra[m] * rb[m]); });
+      }
+    }
+    const UnitPowerPlan::Row* rows = plan.output_row().data();
+    const int nq = plan.NumOutputs();
+    for (int q = 0; q < nq; ++q) jobs[j].out[q] = row(rows[q]);
+    const T* d = jobs[j].d;
+    for (int m = 0; m < count; ++m) {
+      if (d[m] == T(0.0)) {
+        for (int q = 0; q < nq; ++q) row(rows[q])[m] = T(0.0);
+      }
+    }
+    safe_j += stride;
+    exps_j += plan.NumExp() * stride;
+    others_j += plan.NumOther() * stride;
+  }
+}
+
+// d^p for a single exponent (plots, tests, membership.hpp): builds a one-exponent plan, so it allocates;
+// the evaluator uses the layout's prebuilt plans instead.
+template <typename T>
+inline T UnitPower(const T& d, double p) {
+  const UnitPowerPlan plan({p});
+  std::vector<T> scratch(static_cast<size_t>(UnitPowerScratchSize(plan, 1)));
+  std::vector<T> padded(static_cast<size_t>(PaddedCount(1)), d);
+  const T* out = nullptr;
+  const UnitPowerJob<T> job{&plan, padded.data(), 1, &out};
+  UnitPowers(&job, 1, scratch.data());
+  return out[0];
+}
+
+}  // namespace t3tune

@@ -1,0 +1,53 @@
+// The samples an FLS is fitted to, prepared from a log (SPEC section 6):
+// - model inputs by column name (any log column, including t; never F_true);
+// - the target y = z3' - z2*u1, z3' from the smoothing differentiator per segment (equation error);
+// - the measured z3, its smoothed value, z2, u1 and t (output error integrates between samples);
+// - F_true when the log has it (only for reporting, never fitted);
+// - a train/validation split by time blocks: block b = floor((t - t_0) / block_seconds) is validation
+//   when b % validation_every == validation_every - 1 (every 5th block by default: 20 %);
+// - runs: maximal stretches of consecutive samples inside one segment and one block.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "t3tune/ident/ident_log.hpp"
+#include "t3tune/ident/smoothing_differentiator.hpp"
+
+namespace t3tune {
+
+struct IdentSplitOptions {
+  double block_seconds = 0.5;  // > 0
+  int validation_every = 5;    // 0: no validation; 1 is not allowed (nothing to train on); else >= 2
+  bool IsValid(std::string* why) const;
+};
+
+struct IdentData {
+  struct Run {
+    int begin = 0, end = 0;  // samples [begin, end)
+    bool validation = false;
+  };
+  std::string source;
+  std::vector<std::string> input_names;
+  std::vector<double> x;                     // row-major: sample * NumInputs() + input
+  std::vector<std::vector<double>> columns;  // the same values per input: columns[input][sample]
+  std::vector<double> y;                     // target
+  std::vector<double> truth;                 // F_true per sample, or empty
+  std::vector<double> t, z3, z3_smooth, z2, u1;
+  std::vector<char> validation;              // per sample
+  std::vector<Run> runs;
+  int num_segments = 0;
+
+  int NumInputs() const { return static_cast<int>(input_names.size()); }
+  int NumSamples() const { return static_cast<int>(y.size()); }
+  bool HasTruth() const { return !truth.empty(); }
+  int StateInput() const;  // index of the input named z3, or -1
+  // Fills `columns` and `runs` from x, t, validation (for data built by hand: one segment).
+  void Finalise();
+};
+
+// Throws InputError (naming the log's file and header line) for unknown or forbidden inputs.
+IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& inputs,
+                           const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split);
+
+}  // namespace t3tune

@@ -1,0 +1,118 @@
+// Identification of a T1/T2/T3 FLS model of F + d from a log (SPEC section 6), fitted with Ceres.
+//
+//   IdentLog log = ReadIdentLog("robot.csv");
+//   IdentifyOptions o;                      // T3, inputs z1,z2,z3, 3 MFs each, equation error
+//   o.inputs = {"z1", "z2", "z3", "t"};
+//   o.mfs = {3, 4, 3, 4};
+//   std::string why;
+//   if (!o.IsValid(&why)) ...;
+//   IdentifySummary summary;
+//   FlsModel model = Identify(log, o, &summary);      // throws InputError for bad input
+//   std::cout << summary.BriefReport() << "\n";       // Ceres' brief report, RMSEs, time
+//   WriteModelFile("model.json", model);
+//
+// Steps: (1) samples and the target y = z3' - z2*u1 (ident_data.hpp); (2) initial guess: evenly spaced
+// centres over each input's training range, widths upper_width_factor / lower_width_factor times the
+// spacing, consequents by regularised linear least squares (y is linear in them); (3) Levenberg-Marquardt
+// (Ceres) over centres, widths and consequents with automatic derivatives through the evaluator:
+//   equation error  r_i = FLS(x_i) - y_i                          (EquationErrorCost)
+//   output error    z3 simulated over short windows vs measured   (OutputErrorCost, one state per window)
+// plus the regularisation of fls_regularisation.hpp; (4) RMSEs on the train and validation blocks against
+// y and, when the log has F_true, against the truth.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <ceres/solver.h>
+#include <nlohmann/json.hpp>
+
+#include "t3tune/fuzzy/fls_model.hpp"
+#include "t3tune/ident/fls_regularisation.hpp"
+#include "t3tune/ident/ident_data.hpp"
+#include "t3tune/ident/ident_log.hpp"
+#include "t3tune/ident/smoothing_differentiator.hpp"
+
+namespace t3tune {
+
+enum class IdentMethod { kEquationError, kOutputError };
+const char* IdentMethodToString(IdentMethod method);  // "equation", "output"
+bool StringToIdentMethod(const std::string& name, IdentMethod* method);
+
+enum class RobustLoss { kNone, kHuber, kCauchy, kSoftL1 };
+const char* RobustLossToString(RobustLoss loss);  // "none", "huber", "cauchy", "soft_l1"
+bool StringToRobustLoss(const std::string& name, RobustLoss* loss);
+
+// How the Jacobian is computed: ceres::Jet through the evaluator (seeded on the parameters each sample
+// touches, exact regressor for the consequents), or Ceres' forward differences of the same residuals
+// (DynamicNumericDiffCostFunction) as a cross-check and benchmark baseline.
+enum class IdentDerivatives { kAutomatic, kNumeric };
+const char* IdentDerivativesToString(IdentDerivatives d);  // "automatic", "numeric"
+bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d);
+
+struct IdentifyOptions {
+  FlsType type = FlsType::kT3;
+  std::vector<std::string> inputs = {"z1", "z2", "z3"};  // log column names (t allowed, F_true not)
+  std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
+  std::vector<FlsSlice> slices;      // empty: the SPEC defaults of the type
+  IdentMethod method = IdentMethod::kEquationError;
+  RobustLoss loss = RobustLoss::kNone;
+  double loss_scale = 1.0;           // in units of y (> 0)
+  IdentDerivatives derivatives = IdentDerivatives::kAutomatic;
+  int num_threads = 1;
+  int max_iterations = 100;
+  double max_solver_seconds = 600.0;
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-10;
+  // Equation error without a robust loss: project the consequents out (variable_projection_cost.hpp) and
+  // let Ceres search only the MF shapes; otherwise (or when false) the joint problem over all parameters.
+  bool variable_projection = true;
+  bool fit_shape = true;             // false: MFs stay at the initial grid, only consequents are fitted
+  double upper_width_factor = 1.5;   // initial wu / centre spacing (> 0)
+  double lower_width_factor = 1.0;   // initial wl / centre spacing, T2/T3 (0 < . <= upper_width_factor)
+  FlsRegularisation regularisation;
+  SmoothingDifferentiatorOptions differentiator;
+  IdentSplitOptions split;
+  int window_samples = 10;           // output error: samples per shooting window (>= 3)
+  int substeps = 1;                  // output error: RK4 steps per sampling interval (>= 1)
+  int samples_per_block = 128;       // equation error: samples per Ceres residual block (>= 1)
+  bool progress = false;             // Ceres per-iteration lines on stdout
+
+  bool IsValid(std::string* why) const;
+  std::vector<int> MfsPerInput() const;  // mfs expanded to one entry per input
+};
+
+struct IdentifySummary {
+  ceres::Solver::Summary solver;
+  FlsType type = FlsType::kT3;
+  IdentMethod method = IdentMethod::kEquationError;
+  IdentDerivatives derivatives = IdentDerivatives::kAutomatic;
+  bool variable_projection = false;  // whether the fit used it
+  std::string source;
+  std::vector<std::string> inputs;
+  std::vector<int> mfs;
+  int num_samples = 0, num_train = 0, num_validation = 0, num_segments = 0, num_windows = 0;
+  int num_parameters = 0;
+  bool has_truth = false;
+  // RMSE of the FLS against the target y (train / validation), and against F_true when present (NaN if not).
+  double initial_train_rmse = 0.0, initial_validation_rmse = 0.0, initial_validation_truth_rmse = 0.0;
+  double train_rmse = 0.0, validation_rmse = 0.0;
+  double train_truth_rmse = 0.0, validation_truth_rmse = 0.0;
+  // z3 simulated over windows of window_samples started at the smoothed measurement, vs the measured z3,
+  // on the validation runs (the output-error view of the same model; comparable across methods).
+  double validation_z3_rmse = 0.0;
+  long long zero_denominators = 0;  // evaluator events over the final RMSE evaluation
+  double prepare_seconds = 0.0, initial_guess_seconds = 0.0, solve_seconds = 0.0, total_seconds = 0.0;
+
+  std::string BriefReport() const;  // a few lines
+  std::string FullReport() const;   // everything, including Ceres' full report
+  nlohmann::json ToJson() const;
+};
+
+// Throws InputError when the options are invalid or the inputs do not fit the log.
+FlsModel Identify(const IdentLog& log, const IdentifyOptions& options, IdentifySummary* summary);
+// Steps (2)-(4) on prepared samples.
+FlsModel FitIdentData(const IdentData& data, const IdentifyOptions& options, IdentifySummary* summary);
+
+}  // namespace t3tune

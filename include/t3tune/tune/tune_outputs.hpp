@@ -1,0 +1,33 @@
+// What `t3tune tune` writes into its output directory (all atomically):
+//   tuned.json    {"format": "t3tune-tuned/1", "gains": {name: value, ...} (the tuned variables only, so
+//                 `t3tune simulate --config C --params tuned.json` applies them), "controller": the full tuned
+//                 controller (every gain, composition, estimator model), "provenance": {tool, version, spec,
+//                 config, algorithm, starts, seed, evaluations, initial_cost, best_cost}}. Nothing in it depends
+//                 on the thread count or the machine, so runs that differ only in --threads give the same bytes.
+//   history.csv   one row per evaluation: evaluation, start (-1 = initial), index_in_start, cost, best_cost,
+//                 num_diverged, one column per variable, one cost column per scenario (cost_<name>).
+//   summary.json  initial_cost, best_cost, improvement, algorithm, termination, evaluations, rollouts,
+//                 wall_seconds, threads, seed, starts, variables (initial and best) and the per-scenario
+//                 breakdown before and after (cost, diverged, every term), plus the resolved spec.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "t3tune/io/csv_table.hpp"
+#include "t3tune/tune/tuner.hpp"
+#include "t3tune/tune/tuning_spec.hpp"
+
+namespace t3tune {
+
+constexpr const char* kTunedFormat = "t3tune-tuned/1";
+
+nlohmann::json TunedParametersJson(const TuningSpec& spec, const TuneSummary& summary);
+CsvTable TuneHistoryTable(const TuneSummary& summary);
+nlohmann::json TuneSummaryJson(const TuningSpec& spec, const TuneSummary& summary);
+
+// Writes DIR/tuned.json, DIR/history.csv and DIR/summary.json. Needs a non-empty history.
+void WriteTuneOutputs(const std::string& dir, const TuningSpec& spec, const TuneSummary& summary);
+
+}  // namespace t3tune

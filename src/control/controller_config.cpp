@@ -1,0 +1,150 @@
+#include "t3tune/control/controller_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/io/input_error.hpp"
+
+namespace t3tune {
+namespace {
+
+// A name table per enum keeps ToString and StringTo in one place.
+template <typename E, size_t N>
+const char* NameOf(const std::pair<E, const char*> (&table)[N], E value) {
+  for (const auto& entry : table) {
+    if (entry.first == value) return entry.second;
+  }
+  return "unknown";
+}
+
+template <typename E, size_t N>
+bool ValueOf(const std::pair<E, const char*> (&table)[N], const std::string& name, E* value) {
+  for (const auto& entry : table) {
+    if (name == entry.second) {
+      *value = entry.first;
+      return true;
+    }
+  }
+  return false;
+}
+
+const std::pair<ControllerPreset, const char*> kPresetNames[] = {{ControllerPreset::kPaper, "paper"},
+                                                                  {ControllerPreset::kDefault, "default"}};
+const std::pair<ControllerSignal, const char*> kSignalNames[] = {
+    {ControllerSignal::kE1, "e1"},         {ControllerSignal::kE2, "e2"},
+    {ControllerSignal::kE3, "e3"},         {ControllerSignal::kZ1, "z1"},
+    {ControllerSignal::kZ2, "z2"},         {ControllerSignal::kZ3, "z3"},
+    {ControllerSignal::kSigma1, "sigma1"}, {ControllerSignal::kSigma1Dot, "sigma1_dot"}};
+const std::pair<EstimatorTarget, const char*> kTargetNames[] = {{EstimatorTarget::kErrorDynamics, "error_dynamics"},
+                                                                 {EstimatorTarget::kPlant, "plant"}};
+const std::pair<AdaptationSignal, const char*> kAdaptationNames[] = {
+    {AdaptationSignal::kSlidingVariable, "sliding_variable"},
+    {AdaptationSignal::kPredictionError, "prediction_error"},
+    {AdaptationSignal::kTrackingError, "tracking_error"}};
+const std::pair<OptimalInputs, const char*> kOptimalNames[] = {{OptimalInputs::kBoth, "both"},
+                                                                {OptimalInputs::kU1, "u1"}};
+const std::pair<CompensatorChannel, const char*> kChannelNames[] = {{CompensatorChannel::kU1, "u1"},
+                                                                     {CompensatorChannel::kU2, "u2"}};
+const std::pair<SigmaDotSource, const char*> kSigmaDotNames[] = {{SigmaDotSource::kFiltered, "filtered"},
+                                                                  {SigmaDotSource::kModel, "model"}};
+
+}  // namespace
+
+const char* ControllerPresetToString(ControllerPreset p) { return NameOf(kPresetNames, p); }
+bool StringToControllerPreset(const std::string& n, ControllerPreset* p) { return ValueOf(kPresetNames, n, p); }
+const char* ControllerSignalToString(ControllerSignal s) { return NameOf(kSignalNames, s); }
+bool StringToControllerSignal(const std::string& n, ControllerSignal* s) { return ValueOf(kSignalNames, n, s); }
+const char* EstimatorTargetToString(EstimatorTarget t) { return NameOf(kTargetNames, t); }
+bool StringToEstimatorTarget(const std::string& n, EstimatorTarget* t) { return ValueOf(kTargetNames, n, t); }
+const char* AdaptationSignalToString(AdaptationSignal s) { return NameOf(kAdaptationNames, s); }
+bool StringToAdaptationSignal(const std::string& n, AdaptationSignal* s) { return ValueOf(kAdaptationNames, n, s); }
+const char* OptimalInputsToString(OptimalInputs o) { return NameOf(kOptimalNames, o); }
+bool StringToOptimalInputs(const std::string& n, OptimalInputs* o) { return ValueOf(kOptimalNames, n, o); }
+const char* CompensatorChannelToString(CompensatorChannel c) { return NameOf(kChannelNames, c); }
+bool StringToCompensatorChannel(const std::string& n, CompensatorChannel* c) { return ValueOf(kChannelNames, n, c); }
+const char* SigmaDotSourceToString(SigmaDotSource s) { return NameOf(kSigmaDotNames, s); }
+bool StringToSigmaDotSource(const std::string& n, SigmaDotSource* s) { return ValueOf(kSigmaDotNames, n, s); }
+
+EstimatorModel::EstimatorModel() : EstimatorModel(DefaultEstimatorModel()) {}
+
+EstimatorModel::EstimatorModel(const FlsModel& m) : model(m), layout(m), flat(m) {
+  std::string why;
+  if (!m.IsValid(&why)) throw InputError("estimator model: " + why);
+  for (const FlsInput& in : m.inputs) {
+    ControllerSignal s;
+    if (!StringToControllerSignal(in.name, &s)) {
+      throw InputError("estimator model: input '" + in.name +
+                       "' is not a controller signal (e1, e2, e3, z1, z2, z3, sigma1, sigma1_dot)");
+    }
+    inputs.push_back(s);
+  }
+}
+
+FlsModel DefaultEstimatorModel(FlsType type) {
+  return FlsModel::MakeGrid(type, {"e1", "e3"}, {{-2.0, 2.0}, {-2.0, 2.0}}, {5, 5});
+}
+
+bool ControllerConfig::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (!(ts > 0.0) || !std::isfinite(ts)) {
+    os << "ControllerConfig::ts = " << FormatDouble(ts) << "; must be > 0";
+  } else if (!(u_max > 0.0) || !std::isfinite(u_max)) {
+    os << "ControllerConfig::u_max = " << FormatDouble(u_max) << "; must be > 0";
+  } else if (static_cast<int>(estimator.layout.num_rules) != estimator.model.NumRules() ||
+             estimator.inputs.size() != estimator.model.inputs.size()) {
+    os << "ControllerConfig::estimator is inconsistent; build it with SetEstimatorModel";
+  } else {
+    for (const GainInfo& info : ControllerGainInfo()) {
+      if (!std::isfinite(gains[info.id])) {
+        os << "ControllerConfig::gains." << info.name << " is not finite";
+        break;
+      }
+    }
+  }
+  if (why != nullptr) *why = os.str();
+  return os.str().empty();
+}
+
+ControllerConfig MakeControllerConfig(ControllerPreset preset) {
+  ControllerConfig c;
+  c.preset = preset;
+  if (preset == ControllerPreset::kDefault) return c;  // in-class defaults and GainInfo defaults
+  // The paper's literal composition (SPEC section 4, docs/controller.md): u1 = u1d + u_op + u_c,
+  // u2 = u2d + u_c, u_op through u1 only, compensator on sigma1 = e2 + e3 with the zeta' term, sigma1' from
+  // the model, adaptation by sigma1, Table 1's numbers.
+  c.optimal_inputs = OptimalInputs::kU1;
+  c.compensator_channel = CompensatorChannel::kU2;
+  c.couple_u1 = true;
+  c.compensator_zeta = true;
+  c.anti_windup = false;
+  c.sigma_dot_source = SigmaDotSource::kModel;
+  c.adaptation_signal = AdaptationSignal::kSlidingVariable;
+  c.estimator_target = EstimatorTarget::kErrorDynamics;
+  c.SetEstimatorModel(FlsModel::MakeGrid(FlsType::kT3, {"sigma1", "sigma1_dot"}, {{-2.0, 2.0}, {-5.0, 5.0}}, {5, 5}));
+  ControllerGains& g = c.gains;
+  // P = diag(P1, P1, P2): Table 1's P1 = 1 weights the directly actuated e1, e2; P2 = 5 weights e3.
+  g.SetUnchecked(GainId::kL11, 1.0);
+  g.SetUnchecked(GainId::kL21, 0.0);
+  g.SetUnchecked(GainId::kL22, 1.0);
+  g.SetUnchecked(GainId::kL31, 0.0);
+  g.SetUnchecked(GainId::kL32, 0.0);
+  g.SetUnchecked(GainId::kL33, std::sqrt(5.0));
+  g.SetUnchecked(GainId::kQ0, 1.0);
+  g.SetUnchecked(GainId::kBReg, 1e-12);
+  g.SetUnchecked(GainId::kC1, 0.0);
+  g.SetUnchecked(GainId::kC2, 1.0);
+  g.SetUnchecked(GainId::kC3, 1.0);
+  g.SetUnchecked(GainId::kEta, 0.1);
+  g.SetUnchecked(GainId::kEps, 0.001);
+  g.SetUnchecked(GainId::kDelta, 0.001);
+  g.SetUnchecked(GainId::kSOverM, 2.0);
+  g.SetUnchecked(GainId::kSgnWidth, 1e-9);
+  g.SetUnchecked(GainId::kUc1Init, -5.0);
+  g.SetUnchecked(GainId::kUc2Init, -1.0);
+  g.SetUnchecked(GainId::kMu, 0.1);
+  g.SetUnchecked(GainId::kWMax, 1e6);
+  return c;
+}
+
+}  // namespace t3tune

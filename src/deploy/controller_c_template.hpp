@@ -1,0 +1,197 @@
+// The C text of one controller step, written to mirror t3tune::Step (src/control/controller.cpp) statement by
+// statement, so that the generated code and the library agree in double precision (the same bits but for the
+// few ulp by which the FLS evaluations differ, see fls_c_template.hpp). The
+// composition switches are compile-time constants (@P@_CFG_*) tested with plain `if`, so the text stays a
+// line-by-line image of the C++ and the compiler folds the dead branches. If Step changes, this text must
+// follow; tests/deploy_controller_c_test.cpp compares the two on random inputs and states and over whole
+// closed-loop runs, every step.
+//
+// "@P@" is replaced by the code's name; "@FLS_INPUTS@" by the assignments of the estimator's inputs
+// (x[i] = e1, ...). The gains table @P@_gains, the @P@_G_* indices, the @P@_CFG_* switches, @P@_TS,
+// @P@_U_MAX and the initial consequents are emitted by controller_c_generator.cpp just before it.
+#pragma once
+
+namespace t3tune {
+namespace deploy_internal {
+
+constexpr const char* kControllerCTemplate = R"C(
+/* sig(x)^p = |x|^p sign(x). */
+static @P@_real @P@_sig_pow(@P@_real x, @P@_real p) {
+  @P@_real m;
+  if (x == @P@_C(0.0)) return @P@_C(0.0);
+  m = p == @P@_C(1.0) ? @P@_FABS(x) : @P@_POW(@P@_FABS(x), p);
+  return x > @P@_C(0.0) ? m : -m;
+}
+
+static @P@_real @P@_clamp(@P@_real x, @P@_real lo, @P@_real hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+void @P@_init(@P@_state* st) {
+  const @P@_real* g = @P@_gains;
+  int l;
+  st->uc = @P@_CFG_COMPENSATOR_U1 ? g[@P@_G_UC1_INIT] : g[@P@_G_UC2_INIT];
+  st->sigma1_prev = st->sigma1_dot = st->zeta_prev = st->e3_hat = @P@_C(0.0);
+  st->u_prev[0] = st->u_prev[1] = @P@_C(0.0);
+  st->started = 0;
+  for (l = 0; l < @P@_NUM_RULES; ++l) {
+    st->wbar[l] = @P@_initial_upper_rules[l];
+    st->wlow[l] = @P@_initial_lower_rules[l];
+    st->xi_upper[l] = st->xi_lower[l] = @P@_C(0.0);
+  }
+}
+
+void @P@_step(@P@_state* st, @P@_real t, const @P@_real z[3], const @P@_reference* ref, @P@_real u_out[2],
+              @P@_output* parts) {
+  const @P@_real* g = @P@_gains;
+  const @P@_real ts = @P@_TS;
+  @P@_output out;
+  @P@_real e1, e2, e3, z2, u1d, u2d, c1, c2, c3, sigma1, delta_hat, sigma1_dot, pe1, pe2, pe3, delta, r_sm;
+  @P@_real pred_error;
+  int comp_u1, clipped[2], i;
+  (void)t; /* the law is time-invariant given the reference; t is part of the interface */
+
+  for (i = 0; i < 2; ++i) out.u[i] = out.u_ff[i] = out.u_op[i] = out.u_c[i] = @P@_C(0.0);
+  out.fhat = out.sigma1 = out.sigma1_dot = out.kappa = @P@_C(0.0);
+  out.saturated = 0;
+
+  e1 = z[0] - ref->zd[0];
+  e2 = z[1] - ref->zd[1];
+  e3 = z[2] - ref->zd[2];
+  out.e[0] = e1;
+  out.e[1] = e2;
+  out.e[2] = e3;
+  z2 = z[1];
+  u1d = ref->ud[0];
+  u2d = ref->ud[1];
+  if (!st->started) st->e3_hat = e3; /* the observer starts at the first measurement */
+
+  /* Sliding variable and the filtered derivative of its measurement. */
+  c1 = g[@P@_G_C1];
+  c2 = g[@P@_G_C2];
+  c3 = g[@P@_G_C3];
+  sigma1 = c1 * e1 + c2 * e2 + c3 * e3;
+  if (st->started) {
+    const @P@_real raw = (sigma1 - st->sigma1_prev) / ts;
+    st->sigma1_dot += ts / (g[@P@_G_DERIV_TAU] + ts) * (raw - st->sigma1_dot);
+  }
+
+  /* Estimate of Delta = F(z) - F(zd) + d; the regressor is kept in the state for the adaptation below. */
+  delta_hat = @P@_C(0.0);
+  if (@P@_CFG_ESTIMATOR) {
+    @P@_real x[@P@_FLS_NUM_INPUTS];
+@FLS_INPUTS@
+    delta_hat = @P@_fls(x, st->wbar, st->wlow, st->xi_upper, st->xi_lower);
+    if (@P@_CFG_TARGET_PLANT) delta_hat -= ref->zd_dot[2] - ref->zd[1] * u1d;
+  }
+  out.fhat = delta_hat;
+
+  /* sigma1' from measured signals: filtered difference, or the error dynamics with Delta_hat and the inputs
+     currently applied (at the first sample u = ud). */
+  sigma1_dot = st->sigma1_dot;
+  if (@P@_CFG_SIGMA_DOT_MODEL) {
+    const @P@_real v1 = st->started ? st->u_prev[0] - u1d : @P@_C(0.0);
+    const @P@_real v2 = st->started ? st->u_prev[1] - u2d : @P@_C(0.0);
+    sigma1_dot = c1 * v1 + c2 * v2 + c3 * (z2 * v1 + e2 * u1d + delta_hat);
+  }
+  out.sigma1 = sigma1;
+  out.sigma1_dot = sigma1_dot;
+
+  /* Optimal part, paper (29), with P = L L^T; written without cancellation for a <= 0. */
+  {
+    const @P@_real l11 = g[@P@_G_L11], l21 = g[@P@_G_L21], l22 = g[@P@_G_L22];
+    const @P@_real l31 = g[@P@_G_L31], l32 = g[@P@_G_L32], l33 = g[@P@_G_L33];
+    const @P@_real y1 = l11 * e1 + l21 * e2 + l31 * e3;
+    const @P@_real y2 = l22 * e2 + l32 * e3;
+    const @P@_real y3 = l33 * e3;
+    pe1 = l11 * y1;
+    pe2 = l21 * y1 + l22 * y2;
+    pe3 = l31 * y1 + l32 * y2 + l33 * y3;
+  }
+  if (@P@_CFG_OPTIMAL) {
+    const @P@_real a = pe3 * (e2 * u1d + delta_hat);
+    const @P@_real b1 = pe1 + z2 * pe3;
+    const @P@_real b2 = @P@_CFG_OPTIMAL_BOTH ? pe2 : @P@_C(0.0);
+    const @P@_real bb = b1 * b1 + b2 * b2;
+    if (bb > @P@_C(0.0)) {
+      const @P@_real q = g[@P@_G_Q0] * (e1 * e1 + e2 * e2 + e3 * e3);
+      const @P@_real r = @P@_SQRT(a * a + q * bb);
+      const @P@_real denom = bb + g[@P@_G_B_REG];
+      @P@_real coef = @P@_C(0.0);
+      if (a > @P@_C(0.0)) {
+        coef = (a + r) / denom;
+      } else if (r - a > @P@_C(0.0)) {
+        coef = q * bb / ((r - a) * denom);
+      }
+      out.u_op[0] = -coef * b1;
+      out.u_op[1] = -coef * b2;
+    }
+  }
+
+  /* Compensator output (its integrator is advanced below, after saturation is known). */
+  comp_u1 = @P@_CFG_COMPENSATOR_U1;
+  if (@P@_CFG_COMPENSATOR) {
+    out.u_c[comp_u1 ? 0 : 1] = st->uc;
+    if (!comp_u1 && @P@_CFG_COUPLE_U1) out.u_c[0] = st->uc;
+  }
+  if (@P@_CFG_FEEDFORWARD) {
+    out.u_ff[0] = u1d;
+    out.u_ff[1] = u2d;
+  }
+  clipped[0] = clipped[1] = 0;
+  for (i = 0; i < 2; ++i) {
+    @P@_real u = out.u_ff[i] + out.u_op[i] + out.u_c[i];
+    if (@P@_CFG_SATURATION) {
+      const @P@_real lim = @P@_U_MAX;
+      clipped[i] = u > lim || u < -lim;
+      u = @P@_clamp(u, -lim, lim);
+    }
+    out.u[i] = u;
+  }
+  out.saturated = clipped[0] || clipped[1];
+
+  /* Integral terminal sliding mode, paper (54), forward Euler over Ts. */
+  delta = g[@P@_G_DELTA];
+  r_sm = g[@P@_G_S_OVER_M];
+  out.kappa = sigma1 + delta * @P@_sig_pow(sigma1_dot, r_sm);
+  if (@P@_CFG_COMPENSATOR) {
+    const @P@_real sgn = @P@_clamp(out.kappa / g[@P@_G_SGN_WIDTH], @P@_C(-1.0), @P@_C(1.0));
+    @P@_real duc = -ts * (g[@P@_G_ETA] * sgn + g[@P@_G_EPS] * out.kappa +
+                          @P@_sig_pow(sigma1_dot, @P@_C(2.0) - r_sm) / (delta * r_sm));
+    const @P@_real gain_uc = comp_u1 ? c1 + c3 * z2 : c2 + (@P@_CFG_COUPLE_U1 ? c1 + c3 * z2 : @P@_C(0.0));
+    const @P@_real zeta = sigma1_dot - gain_uc * st->uc;
+    const int ch = comp_u1 ? 0 : 1;
+    int outward;
+    if (@P@_CFG_COMPENSATOR_ZETA && st->started) duc -= zeta - st->zeta_prev;
+    st->zeta_prev = zeta;
+    outward = (out.u[ch] > @P@_C(0.0) && duc > @P@_C(0.0)) || (out.u[ch] < @P@_C(0.0) && duc < @P@_C(0.0));
+    if (!(@P@_CFG_ANTI_WINDUP && clipped[ch] && outward)) st->uc += duc;
+  }
+
+  /* Adaptation of the consequents: w <- w + mu s xi Ts, projected onto [-w_max, w_max]. */
+  pred_error = e3 - st->e3_hat;
+  if (@P@_CFG_ESTIMATOR && @P@_CFG_ADAPTATION) {
+    @P@_real s = pred_error, k, wmax;
+    int l;
+    if (@P@_CFG_ADAPT_SLIDING_VARIABLE) s = sigma1;
+    if (@P@_CFG_ADAPT_TRACKING_ERROR) s = pe3;
+    k = g[@P@_G_MU] * s * ts;
+    wmax = g[@P@_G_W_MAX];
+    for (l = 0; l < @P@_NUM_RULES; ++l) {
+      st->wbar[l] = @P@_clamp(st->wbar[l] + k * st->xi_upper[l], -wmax, wmax);
+      st->wlow[l] = @P@_clamp(st->wlow[l] + k * st->xi_lower[l], -wmax, wmax);
+    }
+  }
+
+  /* e3 observer (series-parallel). */
+  st->e3_hat += ts * (z2 * (out.u[0] - u1d) + e2 * u1d + delta_hat + g[@P@_G_OBSERVER_GAIN] * pred_error);
+  st->u_prev[0] = out.u[0];
+  st->u_prev[1] = out.u[1];
+  st->sigma1_prev = sigma1;
+  st->started = 1;
+  u_out[0] = out.u[0];
+  u_out[1] = out.u[1];
+  if (parts != NULL) *parts = out;
+}
+)C";
+
+}  // namespace deploy_internal
+}  // namespace t3tune

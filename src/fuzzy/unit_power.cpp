@@ -1,0 +1,94 @@
+#include "t3tune/fuzzy/unit_power.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace t3tune {
+namespace {
+
+// Two exponents count as equal when they differ by a few ulp: 0.2 + 0.5 is not bit-equal to 0.7, and the
+// power changes by a relative p * |log d| * 1e-16, far below the products' own rounding.
+bool SameExponent(double p, double q) { return std::fabs(p - q) <= 4e-16 * std::fmax(std::fabs(p), 1.0); }
+
+// Products up to d^8 stay within a few ulp of pow(); larger integers take the exp route.
+constexpr int kMaxExactInteger = 8;
+
+// p = n + f with n <= 8 an integer and f a multiple of 1/4: reachable without a log.
+bool IsQuarterExponent(double p) {
+  const double n = std::floor(p);
+  const double f = p - n;
+  return p > 0.0 && n <= kMaxExactInteger && (f == 0.0 || f == 0.25 || f == 0.5 || f == 0.75);
+}
+
+}  // namespace
+
+UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
+  for (double p : exponents) use_log_ = use_log_ || !IsQuarterExponent(p);
+  nodes_.push_back({Op::Kind::kProduct, 0, 0, 1.0});  // node 0: d itself (row 0)
+  // Ascending order lets larger exponents reuse smaller ones (0.4 = 0.2 + 0.2).
+  std::vector<double> sorted = exponents;
+  std::sort(sorted.begin(), sorted.end());
+  for (double p : sorted) Build(p);
+  // Rows: node 0 is d itself, exp nodes fill the exp block (one Exp batch), the others the other block in
+  // build order, which is dependency order.
+  std::vector<Row> row(nodes_.size());
+  int num_other = 0;
+  for (size_t k = 1; k < nodes_.size(); ++k) {
+    const bool is_exp = nodes_[k].kind == Op::Kind::kExp;
+    row[k] = {is_exp ? Row::Block::kExp : Row::Block::kOther, is_exp ? num_exp_++ : num_other++};
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t k = 1; k < nodes_.size(); ++k) {
+      const Node& n = nodes_[k];
+      if ((n.kind == Op::Kind::kExp) != (pass == 0)) continue;
+      ops_.push_back({n.kind, row[k], row[static_cast<size_t>(n.a)], row[static_cast<size_t>(n.b)], n.exponent});
+    }
+  }
+  for (double p : exponents) output_row_.push_back(row[static_cast<size_t>(Find(p))]);
+}
+
+int UnitPowerPlan::Find(double p) const {
+  for (size_t k = 0; k < nodes_.size(); ++k) {
+    if (SameExponent(nodes_[k].exponent, p)) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+int UnitPowerPlan::Add(Node node) {
+  nodes_.push_back(node);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+int UnitPowerPlan::Build(double p) {
+  if (int k = Find(p); k >= 0) return k;
+  const double n = std::floor(p);
+  const double f = p - n;
+  if (f == 0.0 && n >= 2.0 && n <= kMaxExactInteger) {  // d^n = d^(n/2) * d^(n - n/2)
+    const int ni = static_cast<int>(n);
+    const int a = Build(static_cast<double>(ni / 2));
+    const int b = Build(static_cast<double>(ni - ni / 2));
+    return Add({Op::Kind::kProduct, a, b, p});
+  }
+  // The sum of two powers at hand costs one product.
+  for (size_t a = 0; a < nodes_.size(); ++a) {
+    const int b = Find(p - nodes_[a].exponent);
+    if (b >= 0) return Add({Op::Kind::kProduct, static_cast<int>(a), b, p});
+  }
+  if (IsQuarterExponent(p) && n >= 1.0) {  // n + f = d^n * d^f
+    const int a = Build(n);
+    const int b = Build(f);
+    return Add({Op::Kind::kProduct, a, b, p});
+  }
+  if (!use_log_ && (f == 0.5 || f == 0.25)) {  // no log in this plan: square roots
+    const int a = Build(2.0 * p);
+    return Add({Op::Kind::kSqrt, a, 0, p});
+  }
+  if (!use_log_ && f == 0.75) {
+    const int a = Build(0.5);
+    const int b = Build(0.25);
+    return Add({Op::Kind::kProduct, a, b, p});
+  }
+  return Add({Op::Kind::kExp, 0, 0, p});
+}
+
+}  // namespace t3tune

@@ -1,0 +1,71 @@
+#include "t3tune/ident/equation_error_cost.hpp"
+
+#include <algorithm>
+
+#include "fls_jet_parameters.hpp"
+
+namespace t3tune {
+
+struct EquationErrorCost::Scratch {
+  explicit Scratch(const FlsParameterVector& pv)
+      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), gradient(pv) {}
+  FlsArrays<double> arrays;
+  FlsWorkspace<double> ws;
+  FlsRegressor<double> regressor;
+  internal::ShapeGradient gradient;
+  internal::ActiveMfs active;
+  std::vector<int> ids;
+};
+
+EquationErrorCost::EquationErrorCost(const FlsParameterVector* pv, const double* x, const double* y, int count,
+                                     const ceres::LossFunction* loss)
+    : pv_(pv), x_(x), y_(y), count_(count), loss_(loss), scratch_(std::make_unique<Scratch>(*pv)) {
+  set_num_residuals(count);
+  mutable_parameter_block_sizes()->push_back(pv->ShapeSize());
+  mutable_parameter_block_sizes()->push_back(pv->ConsequentSize());
+}
+
+EquationErrorCost::~EquationErrorCost() = default;
+
+bool EquationErrorCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  Scratch& s = *scratch_;
+  const FlsLayout& layout = pv_->layout();
+  const int n = layout.NumInputs();
+  const int ns = pv_->ShapeSize(), nc = pv_->ConsequentSize(), m = pv_->NumRules();
+  pv_->Map(parameters[0], parameters[1], &s.arrays);
+  const FlsParameters<double> p = s.arrays.View();
+  double* jac_shape = jacobians != nullptr ? jacobians[0] : nullptr;
+  double* jac_cons = jacobians != nullptr ? jacobians[1] : nullptr;
+  if (jac_shape != nullptr) {
+    std::fill(jac_shape, jac_shape + static_cast<size_t>(count_) * ns, 0.0);
+    s.gradient.SetValues(parameters[0], parameters[1]);
+  }
+  for (int i = 0; i < count_; ++i) {
+    const double* xi = x_ + static_cast<size_t>(i) * n;
+    double r = EvaluateFls(layout, p, xi, &s.ws, jac_cons != nullptr ? &s.regressor : nullptr) - y_[i];
+    const double factor = internal::ApplyRobustLoss(loss_, &r);
+    residuals[i] = r;
+    if (jac_cons != nullptr) {
+      double* row = jac_cons + static_cast<size_t>(i) * nc;
+      if (pv_->Tied()) {
+        for (int l = 0; l < m; ++l) row[l] = factor * (s.regressor.upper[l] + s.regressor.lower[l]);
+      } else {
+        for (int l = 0; l < m; ++l) {
+          row[l] = factor * s.regressor.upper[l];
+          row[m + l] = factor * s.regressor.lower[l];
+        }
+      }
+    }
+    if (jac_shape == nullptr) continue;
+    internal::FindActiveMfs(layout, p, xi, &s.active);
+    internal::ShapeIds(*pv_, s.active.mfs, &s.ids);
+    double* row = jac_shape + static_cast<size_t>(i) * ns;
+    s.gradient.Compute(xi, s.ids, row);
+    if (factor != 1.0) {
+      for (int id : s.ids) row[id] *= factor;
+    }
+  }
+  return true;
+}
+
+}  // namespace t3tune

@@ -1,0 +1,493 @@
+#include "t3tune/ident/identify.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include <ceres/dynamic_numeric_diff_cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+
+#include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/ident/consequent_least_squares.hpp"
+#include "t3tune/ident/equation_error_cost.hpp"
+#include "t3tune/ident/fls_parameter_vector.hpp"
+#include "t3tune/ident/linear_prior.hpp"
+#include "t3tune/ident/output_error_cost.hpp"
+#include "t3tune/ident/variable_projection_cost.hpp"
+#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/io/input_error.hpp"
+
+namespace t3tune {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+bool Fail(std::string* why, const std::string& m) {
+  if (why != nullptr) *why = m;
+  return false;
+}
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::kNone: return nullptr;
+    case RobustLoss::kHuber: return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(scale);
+    case RobustLoss::kSoftL1: return std::make_unique<ceres::SoftLOneLoss>(scale);
+  }
+  return nullptr;
+}
+
+// Shooting windows of `size` samples over [begin, end); a short remainder joins the last window.
+std::vector<std::pair<int, int>> SplitWindows(int begin, int end, int size) {
+  std::vector<std::pair<int, int>> w;
+  for (int b = begin; b < end; b += size) w.push_back({b, std::min(end, b + size)});
+  if (w.size() > 1 && w.back().second - w.back().first < 3) {
+    const int last_end = w.back().second;
+    w.pop_back();
+    w.back().second = last_end;
+  }
+  if (!w.empty() && w.back().second - w.back().first < 2) w.pop_back();
+  return w;
+}
+
+OutputErrorWindow MakeWindow(const IdentData& d, int begin, int end, int substeps) {
+  OutputErrorWindow w;
+  const size_t b = static_cast<size_t>(begin);
+  w.count = end - begin;
+  w.t = &d.t[b];
+  w.z3 = &d.z3[b];
+  w.z2 = &d.z2[b];
+  w.u1 = &d.u1[b];
+  for (int i = 0; i < d.NumInputs(); ++i) {
+    const std::string& name = d.input_names[static_cast<size_t>(i)];
+    const bool is_time = name == "t";
+    w.input_is_time.push_back(is_time);
+    w.inputs.push_back(is_time || name == "z3" ? nullptr : &d.columns[static_cast<size_t>(i)][b]);
+  }
+  w.scale = 1.0 / (d.t[static_cast<size_t>(end - 1)] - d.t[b]);
+  w.substeps = substeps;
+  return w;
+}
+
+struct Rmse {
+  double sum = 0.0;
+  long count = 0;
+  void Add(double e) {
+    sum += e * e;
+    ++count;
+  }
+  double Value() const { return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : std::nan(""); }
+};
+
+struct Errors {
+  Rmse train, validation, train_truth, validation_truth;
+  long long zero_denominators = 0;
+};
+
+Errors Measure(const FlsParameterVector& pv, const std::vector<double>& shape, const std::vector<double>& cons,
+               const IdentData& d) {
+  FlsArrays<double> a(pv);
+  pv.Map(shape.data(), cons.data(), &a);
+  FlsWorkspace<double> ws(pv.layout());
+  Errors e;
+  const int n = d.NumInputs();
+  for (int s = 0; s < d.NumSamples(); ++s) {
+    const double y = EvaluateFls(pv.layout(), a.View(), &d.x[static_cast<size_t>(s * n)], &ws);
+    const bool val = d.validation[static_cast<size_t>(s)] != 0;
+    (val ? e.validation : e.train).Add(y - d.y[static_cast<size_t>(s)]);
+    if (d.HasTruth()) (val ? e.validation_truth : e.train_truth).Add(y - d.truth[static_cast<size_t>(s)]);
+  }
+  e.zero_denominators = ws.zero_denominators;
+  return e;
+}
+
+double ValidationZ3Rmse(const FlsParameterVector& pv, const std::vector<double>& shape,
+                        const std::vector<double>& cons, const IdentData& d, const IdentifyOptions& o) {
+  Rmse r;
+  std::vector<double> pred;
+  for (const IdentData::Run& run : d.runs) {
+    if (!run.validation) continue;
+    for (const auto& [b, e] : SplitWindows(run.begin, run.end, o.window_samples)) {
+      OutputErrorCost cost(&pv, MakeWindow(d, b, e, o.substeps), nullptr);
+      pred.resize(static_cast<size_t>(e - b));
+      cost.Predict(shape.data(), cons.data(), d.z3_smooth[static_cast<size_t>(b)], pred.data());
+      for (int k = 1; k < e - b; ++k) r.Add(pred[static_cast<size_t>(k)] - d.z3[static_cast<size_t>(b + k)]);
+    }
+  }
+  return r.Value();
+}
+
+std::string Num(double v, int digits = 4) {
+  if (std::isnan(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string JoinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+std::string JoinInts(const std::vector<int>& v, const char* sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + std::to_string(v[i]);
+  return s;
+}
+
+// Residuals of one of our costs without derivatives, for ceres::DynamicNumericDiffCostFunction.
+struct ResidualsOnly {
+  std::unique_ptr<ceres::CostFunction> cost;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    return cost->Evaluate(parameters, residuals, nullptr);
+  }
+};
+
+ceres::CostFunction* WithDerivatives(ceres::CostFunction* cost, IdentDerivatives d) {
+  if (d == IdentDerivatives::kAutomatic) return cost;
+  auto* numeric = new ceres::DynamicNumericDiffCostFunction<ResidualsOnly, ceres::FORWARD>(
+      new ResidualsOnly{std::unique_ptr<ceres::CostFunction>(cost)});
+  for (int size : cost->parameter_block_sizes()) numeric->AddParameterBlock(size);
+  numeric->SetNumResiduals(cost->num_residuals());
+  return numeric;
+}
+
+nlohmann::json NullableNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+const char* IdentMethodToString(IdentMethod method) {
+  return method == IdentMethod::kEquationError ? "equation" : "output";
+}
+
+bool StringToIdentMethod(const std::string& name, IdentMethod* method) {
+  if (name == "equation") *method = IdentMethod::kEquationError;
+  else if (name == "output") *method = IdentMethod::kOutputError;
+  else return false;
+  return true;
+}
+
+const char* IdentDerivativesToString(IdentDerivatives d) {
+  return d == IdentDerivatives::kAutomatic ? "automatic" : "numeric";
+}
+
+bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d) {
+  if (name == "automatic") *d = IdentDerivatives::kAutomatic;
+  else if (name == "numeric") *d = IdentDerivatives::kNumeric;
+  else return false;
+  return true;
+}
+
+const char* RobustLossToString(RobustLoss loss) {
+  switch (loss) {
+    case RobustLoss::kNone: return "none";
+    case RobustLoss::kHuber: return "huber";
+    case RobustLoss::kCauchy: return "cauchy";
+    case RobustLoss::kSoftL1: return "soft_l1";
+  }
+  return "unknown";
+}
+
+bool StringToRobustLoss(const std::string& name, RobustLoss* loss) {
+  if (name == "none") *loss = RobustLoss::kNone;
+  else if (name == "huber") *loss = RobustLoss::kHuber;
+  else if (name == "cauchy") *loss = RobustLoss::kCauchy;
+  else if (name == "soft_l1") *loss = RobustLoss::kSoftL1;
+  else return false;
+  return true;
+}
+
+std::vector<int> IdentifyOptions::MfsPerInput() const {
+  if (mfs.size() == 1) return std::vector<int>(inputs.size(), mfs[0]);
+  return mfs;
+}
+
+bool IdentifyOptions::IsValid(std::string* why) const {
+  if (inputs.empty()) return Fail(why, "IdentifyOptions::inputs is empty; list at least one log column");
+  if (mfs.size() != 1 && mfs.size() != inputs.size()) {
+    return Fail(why, "IdentifyOptions::mfs has " + std::to_string(mfs.size()) + " entries; expected 1 or " +
+                         std::to_string(inputs.size()) + " (one per input)");
+  }
+  long long rules = 1;
+  for (size_t i = 0; i < mfs.size(); ++i) {
+    if (mfs[i] < 2) {
+      return Fail(why, "IdentifyOptions::mfs[" + std::to_string(i) + "] = " + std::to_string(mfs[i]) + "; must be >= 2");
+    }
+    rules *= mfs.size() == 1 ? static_cast<long long>(std::pow(mfs[0], static_cast<double>(inputs.size()))) : mfs[i];
+    if (rules > 20000) return Fail(why, "IdentifyOptions::mfs gives more than 20000 rules");
+  }
+  if (!slices.empty()) {
+    FlsModel probe = FlsModel::MakeGrid(type, {"x"}, {{0.0, 1.0}}, {2});
+    probe.slices = slices;
+    std::string w;
+    if (!probe.IsValid(&w)) return Fail(why, "IdentifyOptions::" + w);
+  }
+  if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) {
+    return Fail(why, "IdentifyOptions::loss_scale = " + FormatDouble(loss_scale) + "; must be > 0");
+  }
+  if (num_threads < 1) return Fail(why, "IdentifyOptions::num_threads = " + std::to_string(num_threads) + "; must be >= 1");
+  if (max_iterations < 0) {
+    return Fail(why, "IdentifyOptions::max_iterations = " + std::to_string(max_iterations) + "; must be >= 0");
+  }
+  if (!(max_solver_seconds > 0.0)) return Fail(why, "IdentifyOptions::max_solver_seconds must be > 0");
+  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0)) {
+    return Fail(why, "IdentifyOptions: tolerances must be >= 0");
+  }
+  if (!(upper_width_factor > 0.0) || !std::isfinite(upper_width_factor)) {
+    return Fail(why, "IdentifyOptions::upper_width_factor = " + FormatDouble(upper_width_factor) + "; must be > 0");
+  }
+  if (!(lower_width_factor > 0.0) || !(lower_width_factor <= upper_width_factor)) {
+    return Fail(why, "IdentifyOptions::lower_width_factor = " + FormatDouble(lower_width_factor) +
+                         "; must be in (0, upper_width_factor]");
+  }
+  std::string w;
+  if (!regularisation.IsValid(&w) || !differentiator.IsValid(&w) || !split.IsValid(&w)) return Fail(why, w);
+  if (window_samples < 3) {
+    return Fail(why, "IdentifyOptions::window_samples = " + std::to_string(window_samples) + "; must be >= 3");
+  }
+  if (substeps < 1) return Fail(why, "IdentifyOptions::substeps = " + std::to_string(substeps) + "; must be >= 1");
+  if (samples_per_block < 1) return Fail(why, "IdentifyOptions::samples_per_block must be >= 1");
+  return true;
+}
+
+FlsModel Identify(const IdentLog& log, const IdentifyOptions& o, IdentifySummary* summary) {
+  const Clock::time_point start = Clock::now();
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(log.source + ": " + why);
+  const IdentData data = PrepareIdentData(log, o.inputs, o.differentiator, o.split);
+  const double prepare = Seconds(start);
+  FlsModel model = FitIdentData(data, o, summary);
+  summary->prepare_seconds = prepare;
+  summary->total_seconds = Seconds(start);
+  return model;
+}
+
+FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySummary* s) {
+  const Clock::time_point start = Clock::now();
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(d.source + ": " + why);
+  if (static_cast<int>(o.inputs.size()) != d.NumInputs()) {
+    throw InputError(d.source + ": IdentifyOptions::inputs has " + std::to_string(o.inputs.size()) +
+                     " names but the data has " + std::to_string(d.NumInputs()) + " inputs");
+  }
+  *s = IdentifySummary();
+  s->type = o.type;
+  s->method = o.method;
+  s->derivatives = o.derivatives;
+  s->source = d.source;
+  s->inputs = d.input_names;
+  s->mfs = o.MfsPerInput();
+  s->num_samples = d.NumSamples();
+  s->num_segments = d.num_segments;
+  s->has_truth = d.HasTruth();
+  const int n = d.NumInputs();
+
+  // Training samples (row-major copies for the equation-error blocks and the initial guess).
+  std::vector<double> x_train, y_train;
+  for (int k = 0; k < d.NumSamples(); ++k) {
+    if (d.validation[static_cast<size_t>(k)]) continue;
+    x_train.insert(x_train.end(), d.x.begin() + k * n, d.x.begin() + (k + 1) * n);
+    y_train.push_back(d.y[static_cast<size_t>(k)]);
+  }
+  const int num_train = static_cast<int>(y_train.size());
+  s->num_train = num_train;
+  s->num_validation = d.NumSamples() - num_train;
+  const int min_train = 2 * static_cast<int>(n) + 2;
+  if (num_train < min_train) {
+    throw InputError(d.source + ": only " + std::to_string(num_train) + " training samples; need at least " +
+                     std::to_string(min_train));
+  }
+
+  // (2) Initial guess: grid over the training range, consequents by least squares.
+  std::vector<std::array<double, 2>> ranges(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int k = 0; k < num_train; ++k) {
+      lo = std::min(lo, x_train[static_cast<size_t>(k * n + i)]);
+      hi = std::max(hi, x_train[static_cast<size_t>(k * n + i)]);
+    }
+    if (!(hi > lo)) {
+      throw InputError(d.source + ": model input '" + d.input_names[static_cast<size_t>(i)] +
+                       "' is constant over the training samples (" + FormatDouble(lo) + "); drop it from --inputs");
+    }
+    ranges[static_cast<size_t>(i)] = {lo, hi};
+  }
+  const std::vector<int> mfs = o.MfsPerInput();
+  FlsModel initial = FlsModel::MakeGrid(o.type, d.input_names, ranges, mfs, o.upper_width_factor,
+                                        o.type == FlsType::kT1 ? o.upper_width_factor : o.lower_width_factor);
+  if (!o.slices.empty()) initial.slices = o.slices;
+  FlsParameterVector pv(initial);
+  std::vector<double> shape(static_cast<size_t>(pv.ShapeSize())), cons(static_cast<size_t>(pv.ConsequentSize()));
+  pv.FromModel(initial, shape.data(), cons.data());
+  std::vector<double> spacing;
+  for (int i = 0; i < n; ++i) {
+    const double h = (ranges[static_cast<size_t>(i)][1] - ranges[static_cast<size_t>(i)][0]) / (mfs[static_cast<size_t>(i)] - 1);
+    spacing.insert(spacing.end(), static_cast<size_t>(mfs[static_cast<size_t>(i)]), h);
+  }
+  const LinearPrior cons_prior = ConsequentPrior(pv, o.regularisation, num_train);
+  const LinearPrior shape_prior = ShapePrior(pv, shape.data(), spacing, o.regularisation, num_train);
+  if (!FitConsequents(pv, shape.data(), x_train.data(), y_train.data(), num_train, cons_prior, cons.data())) {
+    throw InputError(d.source + ": the initial least-squares problem is singular; raise the regularisation");
+  }
+  const Errors initial_errors = Measure(pv, shape, cons, d);
+  s->initial_train_rmse = initial_errors.train.Value();
+  s->initial_validation_rmse = initial_errors.validation.Value();
+  s->initial_validation_truth_rmse = initial_errors.validation_truth.Value();
+  s->initial_guess_seconds = Seconds(start);
+
+  // (3) Ceres.
+  const Clock::time_point solve_start = Clock::now();
+  std::unique_ptr<ceres::LossFunction> loss = MakeLoss(o.loss, o.loss_scale);
+  ceres::Problem problem;
+  std::vector<double> states;  // output error: one z3(t_0) per window
+  std::vector<std::pair<int, int>> windows;
+  const bool projected = o.method == IdentMethod::kEquationError && o.loss == RobustLoss::kNone &&
+                         o.variable_projection && o.fit_shape;
+  s->variable_projection = projected;
+  VariableProjectionCost* projection = nullptr;
+  if (projected) {
+    projection = new VariableProjectionCost(&pv, x_train.data(), y_train.data(), num_train, &cons_prior, o.num_threads);
+    problem.AddResidualBlock(WithDerivatives(projection, o.derivatives), nullptr, shape.data());
+  } else if (o.method == IdentMethod::kEquationError) {
+    for (int b = 0; b < num_train; b += o.samples_per_block) {
+      const int count = std::min(o.samples_per_block, num_train - b);
+      problem.AddResidualBlock(
+          WithDerivatives(new EquationErrorCost(&pv, &x_train[static_cast<size_t>(b * n)],
+                                                &y_train[static_cast<size_t>(b)], count, loss.get()),
+                          o.derivatives),
+          nullptr, shape.data(), cons.data());
+    }
+  } else {
+    for (const IdentData::Run& run : d.runs) {
+      if (run.validation) continue;
+      for (const auto& w : SplitWindows(run.begin, run.end, o.window_samples)) windows.push_back(w);
+    }
+    if (windows.empty()) throw InputError(d.source + ": no training window of at least 2 samples for output error");
+    states.resize(windows.size());
+    for (size_t k = 0; k < windows.size(); ++k) {
+      states[k] = d.z3_smooth[static_cast<size_t>(windows[k].first)];
+      problem.AddResidualBlock(
+          WithDerivatives(
+              new OutputErrorCost(&pv, MakeWindow(d, windows[k].first, windows[k].second, o.substeps), loss.get()),
+              o.derivatives),
+          nullptr, shape.data(), cons.data(), &states[k]);
+    }
+  }
+  s->num_windows = static_cast<int>(windows.size());
+  if (!projected && !cons_prior.Empty()) {
+    problem.AddResidualBlock(new LinearPriorCost(cons_prior), nullptr, cons.data());
+  }
+  if (!shape_prior.Empty()) problem.AddResidualBlock(new LinearPriorCost(shape_prior), nullptr, shape.data());
+  if (!o.fit_shape) problem.SetParameterBlockConstant(shape.data());
+  s->num_parameters = (o.fit_shape ? pv.ShapeSize() : 0) + pv.ConsequentSize();
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = o.method == IdentMethod::kOutputError ? ceres::DENSE_SCHUR : ceres::DENSE_NORMAL_CHOLESKY;
+  so.num_threads = o.num_threads;
+  so.max_num_iterations = o.max_iterations;
+  so.max_solver_time_in_seconds = o.max_solver_seconds;
+  so.function_tolerance = o.function_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.minimizer_progress_to_stdout = o.progress;
+  so.logging_type = o.progress ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  if (o.fit_shape || o.method == IdentMethod::kOutputError) ceres::Solve(so, &problem, &s->solver);
+  if (projected && !projection->Consequents(shape.data(), cons.data())) {
+    throw InputError(d.source + ": the least-squares problem for the consequents became singular");
+  }
+  s->solve_seconds = Seconds(solve_start);
+
+  // (4) Errors of the fitted model.
+  const Errors e = Measure(pv, shape, cons, d);
+  s->train_rmse = e.train.Value();
+  s->validation_rmse = e.validation.Value();
+  s->train_truth_rmse = e.train_truth.Value();
+  s->validation_truth_rmse = e.validation_truth.Value();
+  s->zero_denominators = e.zero_denominators;
+  s->validation_z3_rmse = ValidationZ3Rmse(pv, shape, cons, d, o);
+  s->total_seconds = Seconds(start);
+  return pv.ToModel(shape.data(), cons.data());
+}
+
+std::string IdentifySummary::BriefReport() const {
+  std::string r;
+  int rules = 1;
+  for (int m : mfs) rules *= m;
+  r += std::string("identify: ") + FlsTypeToString(type) + " FLS on " + JoinNames(inputs) + " (" +
+       JoinInts(mfs, "x") + " MFs, " + std::to_string(rules) + " rules, " + std::to_string(num_parameters) +
+       " parameters), " + IdentMethodToString(method) + " error\n";
+  r += "  data " + source + ": " + std::to_string(num_samples) + " samples in " + std::to_string(num_segments) +
+       " segments; train " + std::to_string(num_train) + ", validation " + std::to_string(num_validation);
+  if (method == IdentMethod::kOutputError) r += ", " + std::to_string(num_windows) + " shooting windows";
+  if (variable_projection) r += ", consequents projected out";
+  r += "\n  Ceres: " + solver.BriefReport() + "\n";
+  r += "  iterations " + std::to_string(solver.iterations.empty() ? 0 : solver.iterations.size() - 1) +
+       ", solve " + Num(solve_seconds, 3) + " s, total " + Num(total_seconds, 3) + " s\n";
+  r += "  RMSE vs y       train " + Num(train_rmse) + "  validation " + Num(validation_rmse) +
+       "  (initial guess " + Num(initial_validation_rmse) + ")\n";
+  if (has_truth) {
+    r += "  RMSE vs F_true  train " + Num(train_truth_rmse) + "  validation " + Num(validation_truth_rmse) +
+         "  (initial guess " + Num(initial_validation_truth_rmse) + ")\n";
+  }
+  r += "  z3 over validation windows: RMSE " + Num(validation_z3_rmse);
+  if (zero_denominators > 0) r += "\n  zero-denominator events: " + std::to_string(zero_denominators);
+  return r;
+}
+
+std::string IdentifySummary::FullReport() const {
+  char buf[256];
+  std::string r = BriefReport() + "\n";
+  std::snprintf(buf, sizeof buf, "  times: prepare %.3f s, initial guess %.3f s, solve %.3f s\n", prepare_seconds,
+                initial_guess_seconds, solve_seconds);
+  r += buf;
+  std::snprintf(buf, sizeof buf, "  initial guess RMSE vs y: train %.6g validation %.6g\n", initial_train_rmse,
+                initial_validation_rmse);
+  r += buf;
+  return r + solver.FullReport();
+}
+
+nlohmann::json IdentifySummary::ToJson() const {
+  nlohmann::json j;
+  j["type"] = FlsTypeToString(type);
+  j["method"] = IdentMethodToString(method);
+  j["derivatives"] = IdentDerivativesToString(derivatives);
+  j["variable_projection"] = variable_projection;
+  j["data"] = source;
+  j["inputs"] = inputs;
+  j["mfs"] = mfs;
+  j["samples"] = {{"total", num_samples}, {"train", num_train}, {"validation", num_validation},
+                  {"segments", num_segments}, {"windows", num_windows}};
+  j["num_parameters"] = num_parameters;
+  j["rmse"] = {{"train", NullableNumber(train_rmse)},
+               {"validation", NullableNumber(validation_rmse)},
+               {"train_truth", has_truth ? NullableNumber(train_truth_rmse) : nlohmann::json(nullptr)},
+               {"validation_truth", has_truth ? NullableNumber(validation_truth_rmse) : nlohmann::json(nullptr)},
+               {"validation_z3_windows", NullableNumber(validation_z3_rmse)}};
+  j["initial_guess_rmse"] = {{"train", NullableNumber(initial_train_rmse)},
+                             {"validation", NullableNumber(initial_validation_rmse)},
+                             {"validation_truth", has_truth ? NullableNumber(initial_validation_truth_rmse)
+                                                             : nlohmann::json(nullptr)}};
+  j["solver"] = {{"brief_report", solver.BriefReport()},
+                 {"termination", ceres::TerminationTypeToString(solver.termination_type)},
+                 {"iterations", solver.iterations.empty() ? 0 : static_cast<int>(solver.iterations.size()) - 1},
+                 {"successful_steps", solver.num_successful_steps},
+                 {"initial_cost", solver.initial_cost},
+                 {"final_cost", solver.final_cost},
+                 {"residual_evaluations", solver.num_residual_evaluations},
+                 {"jacobian_evaluations", solver.num_jacobian_evaluations},
+                 {"residual_seconds", solver.residual_evaluation_time_in_seconds},
+                 {"jacobian_seconds", solver.jacobian_evaluation_time_in_seconds},
+                 {"linear_solver_seconds", solver.linear_solver_time_in_seconds}};
+  j["zero_denominators"] = zero_denominators;
+  j["seconds"] = {{"prepare", prepare_seconds}, {"initial_guess", initial_guess_seconds}, {"solve", solve_seconds},
+                  {"total", total_seconds}};
+  return j;
+}
+
+}  // namespace t3tune

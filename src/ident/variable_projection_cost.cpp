@@ -1,0 +1,213 @@
+#include "t3tune/ident/variable_projection_cost.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fls_jet_parameters.hpp"
+
+namespace t3tune {
+
+// Per chunk of samples: its sparse regressor rows, its part of the normal equations, its scratch.
+struct VariableProjectionCost::Chunk {
+  explicit Chunk(const FlsParameterVector& pv)
+      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), gradient(pv) {}
+  int begin = 0, end = 0;
+  std::vector<int> row_start, index;  // sample s's nonzeros: index/value[row_start[s - begin] ...]
+  std::vector<double> value;
+  Eigen::MatrixXd normal, cross;      // Phi^T Phi and Phi^T J_theta of the chunk
+  Eigen::VectorXd rhs;                // Phi^T y
+  FlsArrays<double> arrays;
+  FlsWorkspace<double> ws;
+  FlsRegressor<double> regressor;
+  internal::ShapeGradient gradient;
+  internal::ActiveMfs active;
+  std::vector<int> ids;
+};
+
+struct VariableProjectionCost::State {
+  std::vector<std::unique_ptr<Chunk>> chunks;
+  Eigen::MatrixXd prior_normal;  // A^T A
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::VectorXd w;
+  bool ok = false;
+  std::vector<double> solved_shape;  // Ceres evaluates the Jacobian at the point whose residuals it just had
+};
+
+VariableProjectionCost::VariableProjectionCost(const FlsParameterVector* pv, const double* x, const double* y,
+                                               int count, const LinearPrior* prior, int num_threads)
+    : pv_(pv), x_(x), y_(y), count_(count), prior_(prior), num_threads_(std::max(1, num_threads)),
+      state_(std::make_unique<State>()) {
+  const int p = pv->ConsequentSize();
+  if (prior != nullptr) {
+    for (double o : prior->origin) {
+      if (o != 0.0) throw std::invalid_argument("VariableProjectionCost: the consequent prior must have origin 0");
+    }
+  }
+  set_num_residuals(count + static_cast<int>(prior != nullptr ? prior->rows.size() : 0));
+  mutable_parameter_block_sizes()->push_back(pv->ShapeSize());
+  // A fixed number of chunks (bounded by the memory of their normal matrices): thread-count independent sums.
+  const long budget = 20000000L / std::max<long>(1, static_cast<long>(p) * p);
+  const int num_chunks = static_cast<int>(std::clamp<long>(budget, 1, 16));
+  for (int c = 0; c < num_chunks; ++c) {
+    auto chunk = std::make_unique<Chunk>(*pv);
+    chunk->begin = static_cast<int>(static_cast<long>(count) * c / num_chunks);
+    chunk->end = static_cast<int>(static_cast<long>(count) * (c + 1) / num_chunks);
+    chunk->normal.resize(p, p);
+    chunk->cross.resize(p, pv->ShapeSize());
+    chunk->rhs.resize(p);
+    state_->chunks.push_back(std::move(chunk));
+  }
+  state_->prior_normal = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd unused = Eigen::VectorXd::Zero(p);
+  if (prior_ != nullptr) prior_->AccumulateNormal(state_->prior_normal.data(), unused.data());
+}
+
+VariableProjectionCost::~VariableProjectionCost() = default;
+
+bool VariableProjectionCost::Solve(const double* shape) const {
+  State& st = *state_;
+  if (!st.solved_shape.empty() && std::equal(st.solved_shape.begin(), st.solved_shape.end(), shape)) return st.ok;
+  st.solved_shape.assign(shape, shape + pv_->ShapeSize());
+  const int n = pv_->layout().NumInputs(), m = pv_->NumRules(), p = pv_->ConsequentSize();
+  const bool tied = pv_->Tied();
+  std::vector<double> zero(static_cast<size_t>(p), 0.0);
+  const int num_chunks = static_cast<int>(st.chunks.size());
+#pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
+  for (int c = 0; c < num_chunks; ++c) {
+    Chunk& ch = *st.chunks[static_cast<size_t>(c)];
+    pv_->Map(shape, zero.data(), &ch.arrays);
+    ch.normal.setZero();
+    ch.rhs.setZero();
+    ch.row_start.clear();
+    ch.index.clear();
+    ch.value.clear();
+    for (int s = ch.begin; s < ch.end; ++s) {
+      EvaluateFls(pv_->layout(), ch.arrays.View(), x_ + static_cast<size_t>(s) * n, &ch.ws, &ch.regressor);
+      const int first = static_cast<int>(ch.index.size());
+      ch.row_start.push_back(first);
+      for (int l = 0; l < m; ++l) {
+        const double u = ch.regressor.upper[static_cast<size_t>(l)], lo = ch.regressor.lower[static_cast<size_t>(l)];
+        if (tied) {
+          if (u + lo != 0.0) {
+            ch.index.push_back(l);
+            ch.value.push_back(u + lo);
+          }
+        } else {
+          if (u != 0.0) {
+            ch.index.push_back(l);
+            ch.value.push_back(u);
+          }
+          if (lo != 0.0) {
+            ch.index.push_back(m + l);
+            ch.value.push_back(lo);
+          }
+        }
+      }
+      const int last = static_cast<int>(ch.index.size());
+      for (int a = first; a < last; ++a) {
+        const double va = ch.value[static_cast<size_t>(a)];
+        const int ia = ch.index[static_cast<size_t>(a)];
+        ch.rhs[ia] += va * y_[s];
+        for (int b = first; b < last; ++b) ch.normal(ia, ch.index[static_cast<size_t>(b)]) += va * ch.value[static_cast<size_t>(b)];
+      }
+    }
+    ch.row_start.push_back(static_cast<int>(ch.index.size()));
+  }
+  Eigen::MatrixXd normal = st.prior_normal;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
+  for (const auto& ch : st.chunks) {
+    normal += ch->normal;
+    rhs += ch->rhs;
+  }
+  st.llt.compute(normal);
+  st.ok = st.llt.info() == Eigen::Success;
+  if (st.ok) {
+    st.w = st.llt.solve(rhs);
+    st.ok = st.w.allFinite();
+  }
+  return st.ok;
+}
+
+bool VariableProjectionCost::Consequents(const double* shape, double* consequents) const {
+  if (!Solve(shape)) return false;
+  std::copy(state_->w.data(), state_->w.data() + state_->w.size(), consequents);
+  return true;
+}
+
+bool VariableProjectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const double* shape = parameters[0];
+  if (!Solve(shape)) return false;
+  State& st = *state_;
+  const FlsLayout& layout = pv_->layout();
+  const int n = layout.NumInputs(), ns = pv_->ShapeSize(), p = pv_->ConsequentSize();
+  const double* w = st.w.data();
+  double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
+  const int num_chunks = static_cast<int>(st.chunks.size());
+#pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
+  for (int c = 0; c < num_chunks; ++c) {
+    Chunk& ch = *st.chunks[static_cast<size_t>(c)];
+    if (jac != nullptr) {
+      ch.gradient.SetValues(shape, w);
+      ch.cross.setZero();
+    }
+    const FlsParameters<double> pd = ch.arrays.View();
+    for (int s = ch.begin; s < ch.end; ++s) {
+      const int first = ch.row_start[static_cast<size_t>(s - ch.begin)];
+      const int last = ch.row_start[static_cast<size_t>(s - ch.begin + 1)];
+      double yhat = 0.0;
+      for (int a = first; a < last; ++a) yhat += ch.value[static_cast<size_t>(a)] * w[ch.index[static_cast<size_t>(a)]];
+      residuals[s] = yhat - y_[s];
+      if (jac == nullptr) continue;
+      double* row = jac + static_cast<size_t>(s) * ns;
+      std::fill(row, row + ns, 0.0);
+      const double* xs = x_ + static_cast<size_t>(s) * n;
+      internal::FindActiveMfs(layout, pd, xs, &ch.active);
+      internal::ShapeIds(*pv_, ch.active.mfs, &ch.ids);
+      ch.gradient.Compute(xs, ch.ids, row);
+      // Phi^T J_theta, only over this row's nonzero regressor entries and touched shape columns.
+      for (int a = first; a < last; ++a) {
+        const double v = ch.value[static_cast<size_t>(a)];
+        const int ia = ch.index[static_cast<size_t>(a)];
+        for (int id : ch.ids) ch.cross(ia, id) += v * row[id];
+      }
+    }
+  }
+  // Prior rows: A w*.
+  const int rows_prior = prior_ != nullptr ? static_cast<int>(prior_->rows.size()) : 0;
+  for (int r = 0; r < rows_prior; ++r) {
+    double v = 0.0;
+    for (const auto& [j, a] : prior_->rows[static_cast<size_t>(r)].terms) v += a * w[j];
+    residuals[count_ + r] = v;
+  }
+  if (jac == nullptr) return true;
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(p, ns);
+  for (const auto& ch : st.chunks) cross += ch->cross;
+  const Eigen::MatrixXd g = st.llt.solve(cross);  // p x ns
+#pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
+  for (int c = 0; c < num_chunks; ++c) {
+    const Chunk& ch = *st.chunks[static_cast<size_t>(c)];
+    for (int s = ch.begin; s < ch.end; ++s) {
+      double* row = jac + static_cast<size_t>(s) * ns;
+      const int first = ch.row_start[static_cast<size_t>(s - ch.begin)];
+      const int last = ch.row_start[static_cast<size_t>(s - ch.begin + 1)];
+      for (int a = first; a < last; ++a) {
+        const double v = ch.value[static_cast<size_t>(a)];
+        const int ia = ch.index[static_cast<size_t>(a)];
+        for (int k = 0; k < ns; ++k) row[k] -= v * g(ia, k);
+      }
+    }
+  }
+  for (int r = 0; r < rows_prior; ++r) {
+    double* row = jac + static_cast<size_t>(count_ + r) * ns;
+    std::fill(row, row + ns, 0.0);
+    for (const auto& [j, a] : prior_->rows[static_cast<size_t>(r)].terms) {
+      for (int k = 0; k < ns; ++k) row[k] -= a * g(j, k);
+    }
+  }
+  return true;
+}
+
+}  // namespace t3tune

@@ -1,0 +1,281 @@
+#include "t3tune/io/sim_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+
+#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/io/input_error.hpp"
+#include "t3tune/io/model_file.hpp"
+
+namespace t3tune {
+namespace {
+
+// A YAML node with its dotted key path and the file name, for one-line errors.
+struct Node {
+  const YAML::Node& node;
+  std::string path;
+  const std::string& source;
+
+  [[noreturn]] void Fail(const std::string& what) const { throw InputError::AtKey(source, path, what); }
+
+  void CheckKeys(const std::set<std::string>& allowed) const {
+    if (!node.IsMap()) Fail("expected a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (allowed.count(key) == 0) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError::AtKey(source, path.empty() ? key : path + "." + key, "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+  std::string Child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
+
+  double Number() const {
+    if (!node.IsScalar()) Fail("expected a number");
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail("expected a number, got '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) Fail("expected a finite number");
+    return v;
+  }
+  double Positive() const {
+    const double v = Number();
+    if (!(v > 0.0)) Fail(FormatDouble(v) + " out of range (must be > 0)");
+    return v;
+  }
+  double NonNegative() const {
+    const double v = Number();
+    if (!(v >= 0.0)) Fail(FormatDouble(v) + " out of range (must be >= 0)");
+    return v;
+  }
+  std::uint64_t Seed() const {
+    const double v = Number();
+    if (v < 0.0 || v != std::floor(v) || v > 9.007199254740992e15) Fail("expected a non-negative integer seed");
+    return static_cast<std::uint64_t>(v);
+  }
+  bool Bool() const {
+    if (!node.IsScalar()) Fail("expected true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail("expected true or false, got '" + node.Scalar() + "'");
+    }
+  }
+  std::string String() const {
+    if (!node.IsScalar()) Fail("expected a string");
+    return node.Scalar();
+  }
+  template <typename E>
+  E Enum(bool (*parse)(const std::string&, E*), const char* choices) const {
+    E e;
+    const std::string s = String();
+    if (!parse(s, &e)) Fail("'" + s + "' is not one of " + choices);
+    return e;
+  }
+};
+
+template <typename F>
+void ForKey(const Node& parent, const char* key, F f) {
+  const YAML::Node child = parent.node[key];
+  if (child) f(Node{child, parent.Child(key), parent.source});
+}
+
+void ReadNoise(const Node& n, double* variance, std::uint64_t* seed) {
+  n.CheckKeys({"variance", "seed"});
+  ForKey(n, "variance", [&](const Node& c) { *variance = c.NonNegative(); });
+  ForKey(n, "seed", [&](const Node& c) { *seed = c.Seed(); });
+}
+
+void ReadScenario(const Node& n, Scenario* s) {
+  n.CheckKeys({"initial_error", "plant", "disturbance", "process_noise", "measurement_noise", "t_final", "ts", "dt",
+               "integrator", "cvode", "divergence_bound"});
+  ForKey(n, "initial_error", [&](const Node& c) {
+    if (!c.node.IsSequence() || c.node.size() != 3) c.Fail("expected a list of 3 numbers");
+    for (int i = 0; i < 3; ++i) s->initial_error[i] = Node{c.node[i], c.path + "[" + std::to_string(i) + "]", c.source}.Number();
+  });
+  ForKey(n, "plant", [&](const Node& c) { s->function = c.Enum(&StringToPlantFunction, "case_study, mild, zero"); });
+  ForKey(n, "disturbance", [&](const Node& c) { s->disturbance = c.Enum(&StringToDisturbance, "case_study, zero"); });
+  ForKey(n, "process_noise", [&](const Node& c) { ReadNoise(c, &s->process_noise_variance, &s->process_seed); });
+  ForKey(n, "measurement_noise",
+         [&](const Node& c) { ReadNoise(c, &s->measurement_noise_variance, &s->measurement_seed); });
+  ForKey(n, "t_final", [&](const Node& c) { s->t_final = c.Positive(); });
+  ForKey(n, "ts", [&](const Node& c) { s->ts = c.Positive(); });
+  ForKey(n, "dt", [&](const Node& c) { s->dt = c.Positive(); });
+  ForKey(n, "integrator", [&](const Node& c) { s->integrator = c.Enum(&StringToIntegrator, "rk4, cvode"); });
+  ForKey(n, "cvode", [&](const Node& c) {
+    c.CheckKeys({"rtol", "atol"});
+    ForKey(c, "rtol", [&](const Node& v) { s->cvode_rtol = v.Positive(); });
+    ForKey(c, "atol", [&](const Node& v) { s->cvode_atol = v.Positive(); });
+  });
+  ForKey(n, "divergence_bound", [&](const Node& c) { s->divergence_bound = c.Positive(); });
+  std::string why;
+  if (!s->IsValid(&why)) n.Fail(why);
+}
+
+std::string Dir(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || path[0] == '/' || base_dir.empty()) return path;
+  return base_dir + "/" + path;
+}
+
+void ReadController(const Node& n, const std::string& base_dir, const ControllerPreset* preset_override,
+                    ControllerConfig* c) {
+  n.CheckKeys({"preset", "parts", "optimal_inputs", "compensator_channel", "couple_u1", "compensator_zeta",
+               "anti_windup", "sigma_dot_source", "adaptation_signal", "estimator_target", "estimator_type",
+               "estimator_model", "u_max", "gains"});
+  ControllerPreset preset = ControllerPreset::kDefault;
+  ForKey(n, "preset", [&](const Node& v) { preset = v.Enum(&StringToControllerPreset, "default, paper"); });
+  if (preset_override != nullptr) preset = *preset_override;
+  *c = MakeControllerConfig(preset);
+  ForKey(n, "parts", [&](const Node& p) {
+    p.CheckKeys({"feedforward", "optimal", "compensator", "estimator", "adaptation", "saturation"});
+    ForKey(p, "feedforward", [&](const Node& v) { c->parts.feedforward = v.Bool(); });
+    ForKey(p, "optimal", [&](const Node& v) { c->parts.optimal = v.Bool(); });
+    ForKey(p, "compensator", [&](const Node& v) { c->parts.compensator = v.Bool(); });
+    ForKey(p, "estimator", [&](const Node& v) { c->parts.estimator = v.Bool(); });
+    ForKey(p, "adaptation", [&](const Node& v) { c->parts.adaptation = v.Bool(); });
+    ForKey(p, "saturation", [&](const Node& v) { c->parts.saturation = v.Bool(); });
+  });
+  ForKey(n, "optimal_inputs", [&](const Node& v) { c->optimal_inputs = v.Enum(&StringToOptimalInputs, "both, u1"); });
+  ForKey(n, "compensator_channel",
+         [&](const Node& v) { c->compensator_channel = v.Enum(&StringToCompensatorChannel, "u1, u2"); });
+  ForKey(n, "couple_u1", [&](const Node& v) { c->couple_u1 = v.Bool(); });
+  ForKey(n, "compensator_zeta", [&](const Node& v) { c->compensator_zeta = v.Bool(); });
+  ForKey(n, "anti_windup", [&](const Node& v) { c->anti_windup = v.Bool(); });
+  ForKey(n, "sigma_dot_source",
+         [&](const Node& v) { c->sigma_dot_source = v.Enum(&StringToSigmaDotSource, "model, filtered"); });
+  ForKey(n, "adaptation_signal", [&](const Node& v) {
+    c->adaptation_signal =
+        v.Enum(&StringToAdaptationSignal, "prediction_error, sliding_variable, tracking_error");
+  });
+  ForKey(n, "estimator_target",
+         [&](const Node& v) { c->estimator_target = v.Enum(&StringToEstimatorTarget, "error_dynamics, plant"); });
+  if (n.node["estimator_type"] && n.node["estimator_model"]) {
+    n.Fail("give estimator_type or estimator_model, not both");
+  }
+  ForKey(n, "estimator_type", [&](const Node& v) {
+    const FlsType type = v.Enum(&StringToFlsType, "t1, t2, t3");
+    c->SetEstimatorModel(DefaultEstimatorModel(type));
+  });
+  ForKey(n, "estimator_model", [&](const Node& v) {
+    const FlsModel m = ReadModelFile(Dir(base_dir, v.String()));
+    try {
+      c->SetEstimatorModel(m);
+    } catch (const InputError& e) {
+      v.Fail(e.what());
+    }
+  });
+  ForKey(n, "u_max", [&](const Node& v) { c->u_max = v.Positive(); });
+  ForKey(n, "gains", [&](const Node& g) {
+    if (!g.node.IsMap()) g.Fail("expected a mapping of gain names to numbers");
+    for (const auto& kv : g.node) {
+      const std::string name = kv.first.as<std::string>();
+      const Node v{kv.second, g.Child(name), g.source};
+      GainId id;
+      if (!StringToGainId(name, &id)) v.Fail("unknown gain '" + name + "'");
+      try {
+        c->gains.Set(id, v.Number());
+      } catch (const InputError& e) {
+        v.Fail(e.what());
+      }
+    }
+  });
+}
+
+}  // namespace
+
+SimConfig DefaultSimConfig(ControllerPreset preset) {
+  SimConfig c;
+  c.controller = MakeControllerConfig(preset);
+  c.controller.ts = c.scenario.ts;
+  return c;
+}
+
+SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                         const ControllerPreset* preset_override) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  SimConfig c = DefaultSimConfig(preset_override != nullptr ? *preset_override : ControllerPreset::kDefault);
+  if (root.IsNull()) return c;
+  const Node top{root, "", source};
+  top.CheckKeys({"scenario", "controller"});
+  ForKey(top, "scenario", [&](const Node& n) { ReadScenario(n, &c.scenario); });
+  ForKey(top, "controller", [&](const Node& n) { ReadController(n, base_dir, preset_override, &c.controller); });
+  c.controller.ts = c.scenario.ts;
+  std::string why;
+  if (!c.controller.IsValid(&why)) throw InputError(source + ": controller: " + why);
+  return c;
+}
+
+SimConfig ReadSimConfig(const std::string& path, const ControllerPreset* preset_override) {
+  const std::string text = ReadFileToString(path);
+  const size_t slash = path.find_last_of('/');
+  return ParseSimConfig(text, path, slash == std::string::npos ? "" : path.substr(0, slash), preset_override);
+}
+
+void ApplyGainsJson(const nlohmann::json& j, const std::string& source, ControllerGains* gains) {
+  if (!j.is_object() || !j.contains("gains")) throw InputError::AtKey(source, "gains", "missing");
+  const nlohmann::json& g = j.at("gains");
+  if (!g.is_object()) throw InputError::AtKey(source, "gains", "expected an object of name: number");
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    const std::string key = "gains." + it.key();
+    GainId id;
+    if (!StringToGainId(it.key(), &id)) throw InputError::AtKey(source, key, "unknown gain '" + it.key() + "'");
+    if (!it.value().is_number()) throw InputError::AtKey(source, key, "expected a number");
+    try {
+      gains->Set(id, it.value().get<double>());
+    } catch (const InputError& e) {
+      throw InputError::AtKey(source, key, e.what());
+    }
+  }
+}
+
+nlohmann::json ScenarioToJson(const Scenario& s) {
+  return {{"initial_error", {s.initial_error[0], s.initial_error[1], s.initial_error[2]}},
+          {"plant", PlantFunctionToString(s.function)},
+          {"disturbance", DisturbanceToString(s.disturbance)},
+          {"process_noise", {{"variance", s.process_noise_variance}, {"seed", s.process_seed}}},
+          {"measurement_noise", {{"variance", s.measurement_noise_variance}, {"seed", s.measurement_seed}}},
+          {"t_final", s.t_final},
+          {"ts", s.ts},
+          {"dt", s.dt},
+          {"integrator", IntegratorToString(s.integrator)},
+          {"cvode", {{"rtol", s.cvode_rtol}, {"atol", s.cvode_atol}}},
+          {"divergence_bound", s.divergence_bound}};
+}
+
+nlohmann::json ControllerConfigToJson(const ControllerConfig& c) {
+  nlohmann::json gains = nlohmann::json::object();
+  for (const GainInfo& info : ControllerGainInfo()) gains[info.name] = c.gains[info.id];
+  return {{"preset", ControllerPresetToString(c.preset)},
+          {"parts",
+           {{"feedforward", c.parts.feedforward},
+            {"optimal", c.parts.optimal},
+            {"compensator", c.parts.compensator},
+            {"estimator", c.parts.estimator},
+            {"adaptation", c.parts.adaptation},
+            {"saturation", c.parts.saturation}}},
+          {"optimal_inputs", OptimalInputsToString(c.optimal_inputs)},
+          {"compensator_channel", CompensatorChannelToString(c.compensator_channel)},
+          {"couple_u1", c.couple_u1},
+          {"compensator_zeta", c.compensator_zeta},
+          {"anti_windup", c.anti_windup},
+          {"sigma_dot_source", SigmaDotSourceToString(c.sigma_dot_source)},
+          {"adaptation_signal", AdaptationSignalToString(c.adaptation_signal)},
+          {"estimator_target", EstimatorTargetToString(c.estimator_target)},
+          {"estimator_model", ModelToJson(c.estimator.model)},
+          {"u_max", c.u_max},
+          {"ts", c.ts},
+          {"gains", gains}};
+}
+
+}  // namespace t3tune

@@ -1,0 +1,54 @@
+#include "t3tune/sim/scenario.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "t3tune/io/atomic_file.hpp"
+
+namespace t3tune {
+
+const char* IntegratorToString(Integrator i) { return i == Integrator::kRk4 ? "rk4" : "cvode"; }
+
+bool StringToIntegrator(const std::string& name, Integrator* i) {
+  if (name == "rk4") *i = Integrator::kRk4;
+  else if (name == "cvode") *i = Integrator::kCvode;
+  else return false;
+  return true;
+}
+
+int Scenario::NumSteps() const { return static_cast<int>(std::llround(t_final / ts)); }
+
+int Scenario::SubstepsPerSample() const { return static_cast<int>(std::llround(ts / dt)); }
+
+bool Scenario::IsValid(std::string* why) const {
+  std::ostringstream os;
+  auto positive = [&](const char* name, double v) {
+    if (os.tellp() == 0 && !(std::isfinite(v) && v > 0.0)) os << "Scenario::" << name << " = " << FormatDouble(v) << "; must be > 0";
+  };
+  positive("t_final", t_final);
+  positive("ts", ts);
+  positive("dt", dt);
+  positive("cvode_rtol", cvode_rtol);
+  positive("cvode_atol", cvode_atol);
+  positive("divergence_bound", divergence_bound);
+  for (int i = 0; i < 3 && os.tellp() == 0; ++i) {
+    if (!std::isfinite(initial_error[i])) os << "Scenario::initial_error[" << i << "] is not finite";
+  }
+  if (os.tellp() == 0 && !(process_noise_variance >= 0.0 && std::isfinite(process_noise_variance))) {
+    os << "Scenario::process_noise_variance = " << FormatDouble(process_noise_variance) << "; must be >= 0";
+  }
+  if (os.tellp() == 0 && !(measurement_noise_variance >= 0.0 && std::isfinite(measurement_noise_variance))) {
+    os << "Scenario::measurement_noise_variance = " << FormatDouble(measurement_noise_variance) << "; must be >= 0";
+  }
+  if (os.tellp() == 0) {
+    if (std::fabs(NumSteps() * ts - t_final) > 1e-9 * t_final || NumSteps() < 1) {
+      os << "Scenario::t_final = " << FormatDouble(t_final) << " is not a positive multiple of ts = " << FormatDouble(ts);
+    } else if (SubstepsPerSample() < 1 || std::fabs(SubstepsPerSample() * dt - ts) > 1e-9 * ts) {
+      os << "Scenario::ts = " << FormatDouble(ts) << " is not a multiple of dt = " << FormatDouble(dt);
+    }
+  }
+  if (why != nullptr) *why = os.str();
+  return os.tellp() == 0;
+}
+
+}  // namespace t3tune

@@ -1,0 +1,42 @@
+#include "t3tune/tune/aggregate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace t3tune {
+
+const char* TuneAggregateToString(TuneAggregate aggregate) {
+  return aggregate == TuneAggregate::kMean ? "mean" : "quantile";
+}
+
+bool StringToTuneAggregate(const std::string& name, TuneAggregate* aggregate) {
+  if (name == "mean") *aggregate = TuneAggregate::kMean;
+  else if (name == "quantile") *aggregate = TuneAggregate::kQuantile;
+  else return false;
+  return true;
+}
+
+double PenalizedScenarioCost(const ScenarioOutcome& outcome, double penalty) {
+  if (!outcome.diverged && std::isfinite(outcome.cost)) return std::min(outcome.cost, penalty);
+  const double progress = std::isnan(outcome.progress) ? 0.0 : std::clamp(outcome.progress, 0.0, 1.0);
+  return penalty * (2.0 - 0.5 * progress);
+}
+
+double AggregateCosts(const std::vector<double>& costs, TuneAggregate aggregate, double quantile) {
+  if (costs.empty()) throw std::invalid_argument("AggregateCosts: no costs");
+  if (aggregate == TuneAggregate::kMean) {
+    double sum = 0.0;
+    for (double c : costs) sum += c;  // scenario order: the same sum for any thread count
+    return sum / static_cast<double>(costs.size());
+  }
+  std::vector<double> sorted = costs;
+  std::sort(sorted.begin(), sorted.end());
+  const double h = quantile * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  const double frac = h - static_cast<double>(lo);
+  return sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
+}
+
+}  // namespace t3tune

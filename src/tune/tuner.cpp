@@ -1,0 +1,614 @@
+#include "t3tune/tune/tuner.hpp"
+
+#include <nlopt.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "progress_meter.hpp"
+#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/io/input_error.hpp"
+#include "t3tune/tune/start_design.hpp"
+#include "t3tune/tune/tune_checkpoint.hpp"
+#include "t3tune/tune/variable_scaling.hpp"
+
+// The only OpenMP in the tuner; without it the same code runs the tasks in place, in order.
+#ifdef T3TUNE_WITH_OPENMP
+#include <omp.h>
+#define T3TUNE_OMP(directive) _Pragma(#directive)
+#else
+#define T3TUNE_OMP(directive)
+#endif
+
+namespace t3tune {
+namespace {
+
+int ThreadIndex() {
+#ifdef T3TUNE_WITH_OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+int UsableThreads(int requested) {
+#ifdef T3TUNE_WITH_OPENMP
+  return requested;
+#else
+  (void)requested;
+  return 1;
+#endif
+}
+
+nlopt_algorithm ToNlopt(TuneAlgorithm a) {
+  switch (a) {
+    case TuneAlgorithm::kBobyqa: return NLOPT_LN_BOBYQA;
+    case TuneAlgorithm::kSbplx: return NLOPT_LN_SBPLX;
+    case TuneAlgorithm::kCobyla: return NLOPT_LN_COBYLA;
+    case TuneAlgorithm::kNelderMead: return NLOPT_LN_NELDERMEAD;
+    case TuneAlgorithm::kCrs2: return NLOPT_GN_CRS2_LM;
+    case TuneAlgorithm::kIsres: return NLOPT_GN_ISRES;
+    case TuneAlgorithm::kDirect: return NLOPT_GN_DIRECT_L;
+    case TuneAlgorithm::kEsch: return NLOPT_GN_ESCH;
+  }
+  return NLOPT_LN_BOBYQA;
+}
+
+std::string ResultName(nlopt_result r) {
+  const char* s = nlopt_result_to_string(r);
+  return s != nullptr ? s : std::to_string(static_cast<int>(r));
+}
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why != nullptr) *why = message;
+  return false;
+}
+
+// The parts of a run that must be the same for a checkpoint to be replayed exactly. The budget and the thread
+// count may change between sessions: they do not change any evaluation.
+nlohmann::json RunIdentity(const TuneOptions& o, const std::vector<TuningVariable>& vars, int num_scenarios,
+                           const std::string& fingerprint) {
+  nlohmann::json v = nlohmann::json::array();
+  for (const TuningVariable& t : vars) {
+    v.push_back({{"name", t.name}, {"lower", t.lower}, {"upper", t.upper}, {"initial", t.initial},
+                 {"log_scale", t.log_scale}});
+  }
+  return {{"algorithm", TuneAlgorithmToString(o.algorithm)},
+          {"seed", o.seed},
+          {"num_starts", o.num_starts},
+          {"aggregate", TuneAggregateToString(o.aggregate)},
+          {"quantile", o.quantile},
+          {"divergence_penalty", o.divergence_penalty},
+          {"initial_step", o.initial_step},
+          {"ftol_rel", o.ftol_rel},
+          {"xtol_rel", o.xtol_rel},
+          {"variables", v},
+          {"num_scenarios", num_scenarios},
+          {"problem", fingerprint}};
+}
+
+class TuneRun {
+ public:
+  TuneRun(const TuneOptions& options, TuningProblem* problem)
+      : options_(options), problem_(problem), session_start_(std::chrono::steady_clock::now()) {}
+
+  void Run(TuneSummary* summary);
+
+ private:
+  struct StartState {
+    TuneRun* run = nullptr;
+    int index = 0;
+    std::vector<double> u0;
+    int max_evaluations = 0;
+    unsigned long nlopt_seed = 0;
+    nlopt_opt opt = nullptr;
+    nlopt_result result = NLOPT_FAILURE;
+    bool budget_spent = false;  // we force-stopped it at max_evaluations (some NLopt codes overshoot maxeval)
+    std::string error;
+    std::vector<EvaluationRecord> records;          // appended only by the start's own task, under mutex_
+    const std::vector<EvaluationRecord>* replay = nullptr;
+  };
+
+  static double Objective(unsigned n, const double* u, double* grad, void* data);
+  double Evaluate(StartState* st, const double* u);
+  void RunStart(StartState* st);
+  // Evaluates every scenario at x as tasks, fills outcomes and the aggregate; false when cut short.
+  bool EvaluateCandidate(EvaluationRecord* rec);
+  void Record(StartState* st, EvaluationRecord rec);
+  bool StopNow();
+  double Elapsed() const {
+    return prior_elapsed_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+  }
+  double SessionElapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+  }
+  void SaveError(std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = e;
+    failed_ = true;
+  }
+  TuneCheckpoint SnapshotLocked() const;
+  void WriteCheckpointLocked();
+
+  const TuneOptions& options_;
+  TuningProblem* problem_;
+  std::vector<TuningVariable> vars_;
+  int num_scenarios_ = 0;
+  int threads_ = 1;
+  nlohmann::json identity_;
+
+  std::chrono::steady_clock::time_point session_start_;
+  double prior_elapsed_ = 0.0;
+  std::chrono::steady_clock::time_point last_checkpoint_{};
+
+  mutable std::mutex mutex_;  // guards records appends, the counters below, the checkpoint file, the meter
+  bool has_initial_ = false;
+  EvaluationRecord initial_;
+  std::vector<StartState> starts_;
+  TuneCheckpoint resume_;
+  int evaluations_ = 0;
+  int simulated_ = 0;
+  int replayed_ = 0;
+  double best_seen_ = 0.0;
+  std::unique_ptr<ProgressMeter> meter_;
+
+  std::atomic<long long> rollouts_{0};
+  std::atomic<bool> interrupted_{false}, timed_out_{false}, failed_{false};
+  std::exception_ptr error_;
+};
+
+bool TuneRun::StopNow() {
+  if (failed_.load()) return true;
+  if (options_.stop_flag != nullptr && options_.stop_flag->load()) {
+    interrupted_ = true;
+    return true;
+  }
+  if (options_.max_wall_seconds > 0.0 && Elapsed() >= options_.max_wall_seconds) {
+    timed_out_ = true;
+    return true;
+  }
+  return false;
+}
+
+bool TuneRun::EvaluateCandidate(EvaluationRecord* rec) {
+  rec->outcomes.assign(static_cast<size_t>(num_scenarios_), ScenarioOutcome{});
+  std::atomic<bool> cut{false};
+  std::atomic<bool>* cut_ptr = &cut;
+  for (int s = 0; s < num_scenarios_; ++s) {
+    T3TUNE_OMP(omp task firstprivate(s, rec, cut_ptr))
+    {
+      if (StopNow()) {
+        cut_ptr->store(true);
+      } else {
+        try {
+          rec->outcomes[static_cast<size_t>(s)] = problem_->EvaluateScenario(rec->x, s, ThreadIndex());
+          rollouts_.fetch_add(1);
+        } catch (...) {
+          SaveError(std::current_exception());
+          cut_ptr->store(true);
+        }
+      }
+    }
+  }
+  T3TUNE_OMP(omp taskwait)
+  if (cut.load()) return false;
+  // The reduction, in scenario order: the same bytes whichever thread ran which rollout.
+  rec->scenario_costs.resize(rec->outcomes.size());
+  rec->num_diverged = 0;
+  for (size_t s = 0; s < rec->outcomes.size(); ++s) {
+    rec->scenario_costs[s] = PenalizedScenarioCost(rec->outcomes[s], options_.divergence_penalty);
+    rec->num_diverged += rec->outcomes[s].diverged || !std::isfinite(rec->outcomes[s].cost);
+  }
+  rec->cost = AggregateCosts(rec->scenario_costs, options_.aggregate, options_.quantile);
+  return true;
+}
+
+double TuneRun::Objective(unsigned n, const double* u, double* grad, void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  auto* st = static_cast<StartState*>(data);
+  try {
+    return st->run->Evaluate(st, u);
+  } catch (...) {  // nothing may unwind through NLopt's C code
+    st->run->SaveError(std::current_exception());
+    nlopt_force_stop(st->opt);
+    return 2.0 * st->run->options_.divergence_penalty;
+  }
+}
+
+double TuneRun::Evaluate(StartState* st, const double* u) {
+  // Whatever is returned after a forced stop is never recorded; keep it finite anyway.
+  const double stop_value = 2.0 * options_.divergence_penalty;
+  if (StopNow()) {
+    nlopt_force_stop(st->opt);
+    return stop_value;
+  }
+  const size_t k = st->records.size();
+  if (k >= static_cast<size_t>(st->max_evaluations)) {
+    st->budget_spent = true;
+    nlopt_force_stop(st->opt);
+    return stop_value;
+  }
+  EvaluationRecord rec;
+  rec.start = st->index;
+  rec.index_in_start = static_cast<int>(k);
+  rec.u.assign(u, u + vars_.size());
+  bool replayed = false;
+  if (st->replay != nullptr && k < st->replay->size()) {
+    const EvaluationRecord& old = (*st->replay)[k];
+    if (old.u != rec.u) {
+      throw InputError(options_.checkpoint_path + ": starts[" + std::to_string(st->index) + "][" +
+                       std::to_string(k) +
+                       "]: the optimiser asked for a different point than recorded, so this checkpoint cannot be "
+                       "replayed exactly; rerun without --resume");
+    }
+    rec = old;
+    replayed = true;
+  } else {
+    rec.x = ToVariables(vars_, rec.u);
+    if (!EvaluateCandidate(&rec)) {
+      nlopt_force_stop(st->opt);
+      return stop_value;
+    }
+  }
+  const double cost = rec.cost;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++evaluations_;
+    (replayed ? replayed_ : simulated_) += 1;
+  }
+  Record(st, std::move(rec));
+  return cost;
+}
+
+void TuneRun::Record(StartState* st, EvaluationRecord rec) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (rec.cost < best_seen_) best_seen_ = rec.cost;
+  if (st != nullptr) {
+    st->records.push_back(std::move(rec));
+  } else {
+    initial_ = std::move(rec);
+    has_initial_ = true;
+  }
+  meter_->Update(evaluations_, simulated_, best_seen_, Elapsed(), SessionElapsed(), false);
+  if (!options_.checkpoint_path.empty() &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+          options_.checkpoint_interval_seconds) {
+    WriteCheckpointLocked();
+  }
+}
+
+TuneCheckpoint TuneRun::SnapshotLocked() const {
+  TuneCheckpoint c;
+  c.identity = identity_;
+  c.elapsed_seconds = Elapsed();
+  c.has_initial = has_initial_;
+  c.initial = initial_;
+  for (const StartState& st : starts_) {
+    // Keep the longer of what this session evaluated and what it was replaying, so a session stopped while
+    // still replaying never shortens the checkpoint.
+    if (st.replay != nullptr && st.replay->size() > st.records.size()) {
+      c.starts.push_back(*st.replay);
+    } else {
+      c.starts.push_back(st.records);
+    }
+  }
+  return c;
+}
+
+void TuneRun::WriteCheckpointLocked() {
+  WriteCheckpoint(options_.checkpoint_path, SnapshotLocked());
+  last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+void TuneRun::RunStart(StartState* st) {
+  const unsigned n = static_cast<unsigned>(vars_.size());
+  st->opt = nlopt_create(ToNlopt(options_.algorithm), n);
+  if (st->opt == nullptr) {
+    st->error = "nlopt_create failed";
+    return;
+  }
+  nlopt_set_lower_bounds1(st->opt, 0.0);
+  nlopt_set_upper_bounds1(st->opt, 1.0);
+  nlopt_set_min_objective(st->opt, &TuneRun::Objective, st);
+  nlopt_set_maxeval(st->opt, st->max_evaluations);
+  nlopt_set_ftol_rel(st->opt, options_.ftol_rel);
+  nlopt_set_xtol_rel(st->opt, options_.xtol_rel);
+  if (!IsGlobalAlgorithm(options_.algorithm)) nlopt_set_initial_step1(st->opt, options_.initial_step);
+  // NLopt's RNG is thread-local and a tied task stays on its thread: seeding here makes CRS2/ISRES/ESCH
+  // reproducible whichever thread runs the start.
+  nlopt_srand(st->nlopt_seed);
+  std::vector<double> u = st->u0;
+  double f = 0.0;
+  st->result = nlopt_optimize(st->opt, u.data(), &f);
+  if (st->result == NLOPT_FORCED_STOP && st->budget_spent) st->result = NLOPT_MAXEVAL_REACHED;
+  if (st->result < 0 && st->result != NLOPT_FORCED_STOP && st->result != NLOPT_ROUNDOFF_LIMITED) {
+    const char* msg = nlopt_get_errmsg(st->opt);
+    st->error = ResultName(st->result) + (msg != nullptr ? std::string(": ") + msg : std::string());
+  }
+  nlopt_destroy(st->opt);
+  st->opt = nullptr;
+}
+
+void TuneRun::Run(TuneSummary* summary) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument(why);
+  vars_ = problem_->Variables();
+  num_scenarios_ = problem_->NumScenarios();
+  if (vars_.empty()) throw std::invalid_argument("Tune: the problem has no decision variables");
+  for (const TuningVariable& v : vars_) {
+    if (!IsValidVariable(v, &why)) throw std::invalid_argument("Tune: " + why);
+  }
+  if (num_scenarios_ < 1) throw std::invalid_argument("Tune: the problem has no scenarios");
+  threads_ = UsableThreads(options_.num_threads);
+  identity_ = RunIdentity(options_, vars_, num_scenarios_, problem_->Fingerprint());
+
+  if (options_.resume) {
+    if (!std::filesystem::exists(options_.checkpoint_path)) {
+      throw InputError(options_.checkpoint_path + ": no checkpoint to resume from");
+    }
+    resume_ = ReadCheckpoint(options_.checkpoint_path);
+    const std::string diff = FirstIdentityDifference(resume_.identity, identity_);
+    if (!diff.empty()) {
+      throw InputError::AtKey(options_.checkpoint_path, "identity." + diff,
+                              "the checkpoint was written by a different run (spec or options differ); "
+                              "rerun without --resume");
+    }
+    if (resume_.starts.size() > static_cast<size_t>(options_.num_starts)) {
+      throw InputError::AtKey(options_.checkpoint_path, "starts", "more starts than num_starts");
+    }
+    prior_elapsed_ = resume_.elapsed_seconds;
+  }
+  problem_->PrepareThreads(threads_);
+
+  const int budget = options_.max_evaluations;
+  meter_ = std::make_unique<ProgressMeter>(options_.show_progress, budget + 1, options_.max_wall_seconds);
+  best_seen_ = 2.0 * options_.divergence_penalty;
+  last_checkpoint_ = std::chrono::steady_clock::now();
+
+  std::vector<double> initial_x;
+  for (const TuningVariable& v : vars_) initial_x.push_back(v.initial);
+  const std::vector<double> u0 = ToUnits(vars_, initial_x);
+  const std::vector<std::vector<double>> design = MakeStartDesign(u0, options_.num_starts, options_.seed);
+  starts_.resize(static_cast<size_t>(options_.num_starts));
+  std::uint64_t seed_state = options_.seed;
+  for (int s = 0; s < options_.num_starts; ++s) {
+    StartState& st = starts_[static_cast<size_t>(s)];
+    st.run = this;
+    st.index = s;
+    st.u0 = design[static_cast<size_t>(s)];
+    st.max_evaluations = budget / options_.num_starts + (s < budget % options_.num_starts ? 1 : 0);
+    st.nlopt_seed = static_cast<unsigned long>(SplitMix64(&seed_state));
+    if (s < static_cast<int>(resume_.starts.size())) st.replay = &resume_.starts[static_cast<size_t>(s)];
+  }
+
+  T3TUNE_OMP(omp parallel num_threads(threads_))
+  T3TUNE_OMP(omp single)
+  try {
+    // Evaluation 0: the initial point (also what `initial_cost` reports), from the checkpoint when it has it.
+    bool have_initial = false;
+    if (resume_.has_initial) {
+      EvaluationRecord rec = resume_.initial;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++evaluations_;
+        ++replayed_;
+      }
+      Record(nullptr, std::move(rec));
+      have_initial = true;
+    } else if (!StopNow()) {
+      EvaluationRecord rec;
+      rec.start = -1;
+      rec.u = u0;
+      rec.x = initial_x;  // exactly the given values (ToVariables(u0) may differ in the last bit)
+      if (EvaluateCandidate(&rec)) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++evaluations_;
+          ++simulated_;
+        }
+        Record(nullptr, std::move(rec));
+        have_initial = true;
+      }
+    }
+    if (have_initial) {
+      for (int s = 0; s < options_.num_starts; ++s) {
+        StartState* st = &starts_[static_cast<size_t>(s)];
+        T3TUNE_OMP(omp task firstprivate(st))
+        {
+          try {
+            RunStart(st);
+          } catch (...) {
+            SaveError(std::current_exception());
+          }
+        }
+      }
+    }
+  } catch (...) {  // nothing may leave the parallel region
+    SaveError(std::current_exception());
+  }
+
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    meter_->Update(evaluations_, simulated_, best_seen_, Elapsed(), SessionElapsed(), true);
+    meter_->Finish();
+    if (!options_.checkpoint_path.empty() && (has_initial_ || resume_.has_initial) && !error_) {
+      WriteCheckpointLocked();
+    }
+  }
+  if (error_) std::rethrow_exception(error_);
+
+  // Assemble the summary in the canonical order.
+  TuneSummary& out = *summary;
+  out = TuneSummary{};
+  out.algorithm = options_.algorithm;
+  out.aggregate = options_.aggregate;
+  out.quantile = options_.quantile;
+  out.num_threads = threads_;
+  out.num_starts = options_.num_starts;
+  out.seed = options_.seed;
+  for (const TuningVariable& v : vars_) out.variable_names.push_back(v.name);
+  for (int s = 0; s < num_scenarios_; ++s) out.scenario_names.push_back(problem_->ScenarioName(s));
+  out.term_names = problem_->TermNames();
+  if (has_initial_) {
+    out.initial = initial_;
+    out.history.push_back(initial_);
+  }
+  std::string failures;
+  bool any_maxeval = false;
+  for (const StartState& st : starts_) {
+    TuneStartReport rep;
+    rep.start_x = st.index == 0 ? initial_x : ToVariables(vars_, st.u0);
+    // A session stopped while still replaying keeps the checkpoint's evaluations, so its best never regresses.
+    const std::vector<EvaluationRecord>& records =
+        st.replay != nullptr && st.replay->size() > st.records.size() ? *st.replay : st.records;
+    rep.evaluations = static_cast<int>(records.size());
+    rep.best_cost = 2.0 * options_.divergence_penalty;
+    for (const EvaluationRecord& r : records) {
+      out.history.push_back(r);
+      if (r.cost < rep.best_cost) rep.best_cost = r.cost;
+    }
+    rep.nlopt_result = has_initial_ ? ResultName(st.result) : "NOT_STARTED";
+    any_maxeval = any_maxeval || st.result == NLOPT_MAXEVAL_REACHED;
+    if (!st.error.empty()) failures += " start " + std::to_string(st.index) + ": " + st.error + ";";
+    out.starts.push_back(std::move(rep));
+  }
+  out.best = out.initial;
+  for (size_t k = 0; k < out.history.size(); ++k) {
+    if (out.history[k].cost < out.best.cost) {  // strict: the earliest wins ties
+      out.best = out.history[k];
+      out.best_evaluation = static_cast<int>(k);
+    }
+  }
+  out.evaluations = static_cast<int>(out.history.size());
+  out.replayed_evaluations = replayed_;
+  out.rollouts = rollouts_.load();
+  out.session_seconds = SessionElapsed();
+  out.wall_seconds = Elapsed();
+  if (interrupted_) {
+    out.termination = TuneTermination::kInterrupted;
+    out.message = "interrupted; the best so far is kept";
+  } else if (timed_out_) {
+    out.termination = TuneTermination::kMaxWallTime;
+    out.message = "wall-time budget of " + FormatDuration(options_.max_wall_seconds) + " reached";
+  } else if (!failures.empty()) {
+    out.termination = TuneTermination::kFailure;
+    out.message = "NLopt failed:" + failures;
+  } else if (any_maxeval) {
+    out.termination = TuneTermination::kMaxEvaluations;
+    out.message = "evaluation budget of " + std::to_string(budget) + " reached";
+  } else {
+    out.termination = TuneTermination::kConverged;
+    out.message = "every start met its tolerance";
+  }
+}
+
+}  // namespace
+
+bool TuneOptions::IsValid(std::string* why) const {
+  const auto num = [](double v) { return FormatDouble(v); };
+  if (num_starts < 1) return Fail(why, "TuneOptions::num_starts = " + std::to_string(num_starts) + "; must be > 0");
+  if (max_evaluations < 1) {
+    return Fail(why, "TuneOptions::max_evaluations = " + std::to_string(max_evaluations) + "; must be > 0");
+  }
+  if (num_starts > max_evaluations) {
+    return Fail(why, "TuneOptions::num_starts = " + std::to_string(num_starts) + "; must be <= max_evaluations = " +
+                         std::to_string(max_evaluations));
+  }
+  if (!(max_wall_seconds >= 0.0) || !std::isfinite(max_wall_seconds)) {
+    return Fail(why, "TuneOptions::max_wall_seconds = " + num(max_wall_seconds) + "; must be >= 0 (0: no limit)");
+  }
+  if (num_threads < 1) return Fail(why, "TuneOptions::num_threads = " + std::to_string(num_threads) + "; must be > 0");
+  if (!(quantile >= 0.0 && quantile <= 1.0)) {
+    return Fail(why, "TuneOptions::quantile = " + num(quantile) + "; must be in [0, 1]");
+  }
+  if (!(divergence_penalty > 0.0) || !std::isfinite(divergence_penalty)) {
+    return Fail(why, "TuneOptions::divergence_penalty = " + num(divergence_penalty) + "; must be finite and > 0");
+  }
+  if (!(initial_step > 0.0 && initial_step <= 0.5)) {
+    return Fail(why, "TuneOptions::initial_step = " + num(initial_step) + "; must be in (0, 0.5]");
+  }
+  if (!(ftol_rel >= 0.0) || !(xtol_rel >= 0.0)) {
+    return Fail(why, "TuneOptions::ftol_rel and xtol_rel must be >= 0");
+  }
+  if (!(checkpoint_interval_seconds >= 0.0)) {
+    return Fail(why, "TuneOptions::checkpoint_interval_seconds = " + num(checkpoint_interval_seconds) +
+                         "; must be >= 0");
+  }
+  if (resume && checkpoint_path.empty()) return Fail(why, "TuneOptions::resume needs a checkpoint_path");
+  return true;
+}
+
+const char* TuneTerminationToString(TuneTermination t) {
+  switch (t) {
+    case TuneTermination::kConverged: return "converged";
+    case TuneTermination::kMaxEvaluations: return "max_evaluations";
+    case TuneTermination::kMaxWallTime: return "max_wall_time";
+    case TuneTermination::kInterrupted: return "interrupted";
+    case TuneTermination::kFailure: return "failure";
+  }
+  return "unknown";
+}
+
+bool StringToTuneTermination(const std::string& name, TuneTermination* t) {
+  for (TuneTermination c : {TuneTermination::kConverged, TuneTermination::kMaxEvaluations,
+                            TuneTermination::kMaxWallTime, TuneTermination::kInterrupted, TuneTermination::kFailure}) {
+    if (name == TuneTerminationToString(c)) {
+      *t = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string TuneSummary::BriefReport() const {
+  char buf[512];
+  const double drop = initial.cost != 0.0 ? 100.0 * (initial.cost - best.cost) / std::fabs(initial.cost) : 0.0;
+  std::snprintf(buf, sizeof(buf),
+                "%s x%d: cost %.6g -> %.6g (%.1f %% lower) in %d evaluations (%d replayed), %s on %d thread(s): %s",
+                TuneAlgorithmToString(algorithm), num_starts, initial.cost, best.cost, drop, evaluations,
+                replayed_evaluations, FormatDuration(wall_seconds).c_str(), num_threads,
+                TuneTerminationToString(termination));
+  return buf;
+}
+
+std::string TuneSummary::FullReport() const {
+  std::ostringstream os;
+  os << BriefReport() << "\n";
+  os << "  ended: " << message << "\n";
+  os << "  aggregate: " << TuneAggregateToString(aggregate);
+  if (aggregate == TuneAggregate::kQuantile) os << " " << quantile;
+  os << ", seed " << seed << ", rollouts this session " << rollouts << "\n";
+  for (size_t s = 0; s < starts.size(); ++s) {
+    os << "  start " << s << ": " << starts[s].evaluations << " evaluations, best " << starts[s].best_cost << ", "
+       << starts[s].nlopt_result << "\n";
+  }
+  os << "  best:";
+  for (size_t i = 0; i < variable_names.size() && i < best.x.size(); ++i) {
+    os << " " << variable_names[i] << " = " << FormatDouble(best.x[i]);
+  }
+  os << "\n  scenario            initial        best\n";
+  for (size_t s = 0; s < scenario_names.size(); ++s) {
+    char line[256];
+    const double a = s < initial.scenario_costs.size() ? initial.scenario_costs[s] : NAN;
+    const double b = s < best.scenario_costs.size() ? best.scenario_costs[s] : NAN;
+    std::snprintf(line, sizeof(line), "  %-18s %11.6g %11.6g\n", scenario_names[s].c_str(), a, b);
+    os << line;
+  }
+  return os.str();
+}
+
+void Tune(const TuneOptions& options, TuningProblem* problem, TuneSummary* summary) {
+  if (problem == nullptr || summary == nullptr) throw std::invalid_argument("Tune: null problem or summary");
+  TuneRun run(options, problem);
+  run.Run(summary);
+}
+
+}  // namespace t3tune

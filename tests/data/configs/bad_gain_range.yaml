@@ -1,0 +1,2 @@
+controller:
+  gains: {eta: -2}

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "t3tune/io/input_error.hpp"
+#include "t3tune/io/sim_config.hpp"
+
+namespace t3tune {
+namespace {
+
+const std::string kDir = std::string(T3TUNE_TEST_DATA_DIR) + "/configs";
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseSimConfig(yaml, "c.yaml", "");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimConfig, EmptyIsTheCaseStudyWithTheDefaultPreset) {
+  const SimConfig c = ParseSimConfig("", "c.yaml", "");
+  EXPECT_EQ(c.scenario.t_final, 10.0);
+  EXPECT_EQ(c.scenario.initial_error[2], 1.0);
+  EXPECT_EQ(c.controller.preset, ControllerPreset::kDefault);
+  EXPECT_EQ(c.controller.ts, c.scenario.ts);
+  EXPECT_TRUE(c.controller.gains == ControllerGains());
+}
+
+TEST(SimConfig, ReadsEveryKey) {
+  const SimConfig c = ReadSimConfig(kDir + "/full.yaml");
+  const Scenario& s = c.scenario;
+  EXPECT_EQ(s.initial_error[1], -0.25);
+  EXPECT_EQ(s.function, PlantFunction::kMild);
+  EXPECT_EQ(s.disturbance, Disturbance::kZero);
+  EXPECT_EQ(s.process_noise_variance, 0.05);
+  EXPECT_EQ(s.process_seed, 3u);
+  EXPECT_EQ(s.measurement_seed, 4u);
+  EXPECT_EQ(s.ts, 0.002);
+  EXPECT_EQ(s.integrator, Integrator::kCvode);
+  EXPECT_EQ(s.cvode_rtol, 1e-9);
+  EXPECT_EQ(s.divergence_bound, 500.0);
+  const ControllerConfig& k = c.controller;
+  EXPECT_EQ(k.preset, ControllerPreset::kPaper);
+  EXPECT_FALSE(k.parts.compensator);
+  EXPECT_FALSE(k.parts.adaptation);
+  EXPECT_EQ(k.optimal_inputs, OptimalInputs::kBoth);
+  EXPECT_EQ(k.compensator_channel, CompensatorChannel::kU1);
+  EXPECT_EQ(k.sigma_dot_source, SigmaDotSource::kFiltered);
+  EXPECT_EQ(k.adaptation_signal, AdaptationSignal::kTrackingError);
+  EXPECT_EQ(k.estimator.model.type, FlsType::kT2);
+  EXPECT_EQ(k.u_max, 20.0);
+  EXPECT_EQ(k.gains[GainId::kEta], 0.5);
+  EXPECT_EQ(k.gains[GainId::kL33], 2.0);
+  EXPECT_EQ(k.gains[GainId::kEps], 0.001);  // the paper preset's value where the file says nothing
+  EXPECT_EQ(k.ts, 0.002);
+  const ControllerPreset def = ControllerPreset::kDefault;
+  EXPECT_EQ(ReadSimConfig(kDir + "/full.yaml", &def).controller.preset, ControllerPreset::kDefault);
+}
+
+TEST(SimConfig, ErrorsNameTheFileAndKey) {
+  EXPECT_EQ(ErrorOf("scenario: {t_final: 1, integrater: rk4}"),
+            "c.yaml: scenario.integrater: unknown key (allowed: cvode, disturbance, divergence_bound, dt, "
+            "initial_error, integrator, measurement_noise, plant, process_noise, t_final, ts)");
+  EXPECT_EQ(ErrorOf("scenario: {t_final: ten}"), "c.yaml: scenario.t_final: expected a number, got 'ten'");
+  EXPECT_EQ(ErrorOf("scenario: {t_final: -1}"), "c.yaml: scenario.t_final: -1 out of range (must be > 0)");
+  EXPECT_EQ(ErrorOf("scenario: {plant: cubic}"),
+            "c.yaml: scenario.plant: 'cubic' is not one of case_study, mild, zero");
+  EXPECT_EQ(ErrorOf("scenario: {initial_error: [1, 2]}"), "c.yaml: scenario.initial_error: expected a list of 3 numbers");
+  EXPECT_EQ(ErrorOf("scenario: {ts: 0.0015, t_final: 3}"),
+            "c.yaml: scenario: Scenario::ts = 0.0015 is not a multiple of dt = 0.001");
+  EXPECT_EQ(ErrorOf("controller: {gains: {eta: -2}}"),
+            "c.yaml: controller.gains.eta: gain 'eta' = -2 out of range [1e-06, 1000]");
+  EXPECT_EQ(ErrorOf("controller: {gains: {etta: 1}}"), "c.yaml: controller.gains.etta: unknown gain 'etta'");
+  EXPECT_EQ(ErrorOf("controller: {parts: {optimal: maybe}}"),
+            "c.yaml: controller.parts.optimal: expected true or false, got 'maybe'");
+  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml: controller.preset: 'best' is not one of default, paper");
+  EXPECT_EQ(ErrorOf("simulation: {}"), "c.yaml: simulation: unknown key (allowed: controller, scenario)");
+  EXPECT_EQ(ErrorOf("scenario: {t_final: 1}\ncontroller: [1, 2"), "c.yaml:2: YAML syntax error: end of sequence flow not found");
+  EXPECT_EQ(ErrorOf("controller: {estimator_model: missing.json}").rfind("missing.json", 0), 0u);
+}
+
+TEST(SimConfig, GainsJson) {
+  ControllerGains g;
+  ApplyGainsJson(nlohmann::json::parse(R"({"gains": {"eta": 0.3, "q0": 2}})"), "p.json", &g);
+  EXPECT_EQ(g[GainId::kEta], 0.3);
+  EXPECT_EQ(g[GainId::kQ0], 2.0);
+  try {
+    ApplyGainsJson(nlohmann::json::parse(R"({"gains": {"eta": "big"}})"), "p.json", &g);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p.json: gains.eta: expected a number");
+  }
+}
+
+}  // namespace
+}  // namespace t3tune
