@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 
+#include "t3tune/deploy/c_toolchain.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/io/atomic_file.hpp"
 #include "t3tune/io/input_error.hpp"
@@ -67,15 +69,9 @@ ParameterFile WithProvenance(const ControllerConfig& c) {
 
 class ParameterFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("t3tune-params-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  // A private directory per test (mkdtemp), so concurrent runs from several build trees cannot collide.
+  void SetUp() override { dir_ = std::make_unique<ScratchDirectory>("t3tune-params-test"); }
+  std::string Path(const std::string& name) const { return dir_->path() + "/" + name; }
 
   // Writes `j` to a file and returns the InputError message of loading it ("" when it loads).
   std::string LoadError(const json& j, const std::string& name) {
@@ -89,7 +85,7 @@ class ParameterFileTest : public ::testing::Test {
     return "";
   }
 
-  std::filesystem::path dir_;
+  std::unique_ptr<ScratchDirectory> dir_;
 };
 
 TEST_F(ParameterFileTest, RoundTripIsExactForPresetsAndAnUnusualController) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string>
 
 #include "t3tune/deploy/c_toolchain.hpp"
@@ -52,19 +53,14 @@ std::string TrajectoryBytes(const ControllerConfig& config, const Scenario& scen
 
 class ExportCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("t3tune-export-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  // A private directory per test (mkdtemp), so concurrent runs from several build trees cannot collide.
+  void SetUp() override { dir_ = std::make_unique<ScratchDirectory>("t3tune-export-test"); }
+  std::string Path(const std::string& name) const { return dir_->path() + "/" + name; }
   ProgramResult Export(std::vector<std::string> args) {
     args.insert(args.begin(), {T3TUNE_BINARY, "export"});
     return RunProgram(args);
   }
-  std::filesystem::path dir_;
+  std::unique_ptr<ScratchDirectory> dir_;
 };
 
 TEST_F(ExportCommandTest, WritesTheParameterFileAndTheGeneratorsCode) {

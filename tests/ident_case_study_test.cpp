@@ -21,20 +21,7 @@ const double kPaper[3][3] = {{0.2653, 1.4714, 7.1021}, {0.2570, 1.0421, 3.8156},
 
 std::string LogPath(const char* name) { return std::string(T3TUNE_SOURCE_DIR) + "/datasets/" + name; }
 
-// The settings docs/identification.md documents for trajectory logs of the case study.
-IdentifyOptions CaseStudyOptions(FlsType type) {
-  IdentifyOptions o;
-  o.type = type;
-  o.inputs = {"z1", "z2", "z3", "t"};
-  o.mfs = {2, 5, 2, 8};
-  o.regularisation.interaction = 1e-2;
-  o.regularisation.shape = 1e-2;
-  o.upper_width_factor = 1.0;
-  o.lower_width_factor = 0.6;
-  o.max_iterations = 30;
-  o.num_threads = 2;
-  return o;
-}
+IdentifyOptions CaseStudyOptions(FlsType type) { return CaseStudyIdentifyOptions(type); }
 
 TEST(IdentCaseStudy, Table2AgainstThePaper) {
   double rmse[3][3];

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
@@ -58,6 +59,7 @@ TEST(IdentRecovery, KnownT3ModelIsReproduced) {
   o.max_iterations = 200;
   IdentifySummary s;
   const FlsModel fit = FitIdentData(d, o, &s);
+  std::printf("%s\n", s.BriefReport().c_str());
   EXPECT_EQ(s.num_validation, 600);
   EXPECT_GT(s.initial_validation_rmse, 1e-2) << "the start must differ from the truth";
   EXPECT_LE(s.validation_rmse, 1e-3) << s.BriefReport();

@@ -18,7 +18,7 @@ namespace {
 
 struct IdentifyCommandOptions {
   IdentifyOptions identify;
-  std::string data_path, out_path, report_path, type = "t3", method = "equation", loss = "none";
+  std::string data_path, out_path, report_path, type = "t3", method = "equation", frame = "plant", loss = "none";
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};
   bool full = false;
@@ -26,6 +26,9 @@ struct IdentifyCommandOptions {
 
 void RunIdentify(IdentifyCommandOptions o) {
   if (!StringToFlsType(o.type, &o.identify.type)) throw InputError("--type: expected t1, t2 or t3, got '" + o.type + "'");
+  if (!StringToIdentFrame(o.frame, &o.identify.frame)) {
+    throw InputError("--frame: expected plant or error, got '" + o.frame + "'");
+  }
   if (!StringToIdentMethod(o.method, &o.identify.method)) {
     throw InputError("--method: expected equation or output, got '" + o.method + "'");
   }
@@ -43,7 +46,7 @@ void RunIdentify(IdentifyCommandOptions o) {
   const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
   nlohmann::json report = summary.ToJson();
   report["model"] = o.out_path;
-  report["options"] = {{"type", o.type}, {"method", o.method}, {"loss", o.loss},
+  report["options"] = {{"type", o.type}, {"method", o.method}, {"frame", o.frame}, {"loss", o.loss},
                        {"loss_scale", o.identify.loss_scale}, {"threads", o.identify.num_threads},
                        {"max_iterations", o.identify.max_iterations}};
   WriteJsonFileAtomic(report_path, report);
@@ -73,6 +76,9 @@ void AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--mfs", o->mfs, "MFs per input: one number, or one per input")->delimiter(',')->capture_default_str();
   cmd->add_option("--method", o->method, "equation or output (error)")->capture_default_str();
+  cmd->add_option("--frame", o->frame,
+                  "plant: fit F(z) + d; error: fit F(z) - F(zd) + d from a closed-loop log with e1, e2, e3 columns")
+      ->capture_default_str();
   cmd->add_option("--loss", o->loss, "Robust loss: none, huber, cauchy, soft_l1")->capture_default_str();
   cmd->add_option("--loss-scale", o->identify.loss_scale, "Robust loss scale (units of y)")->capture_default_str();
   cmd->add_option("--threads", o->identify.num_threads, "Threads (Ceres and the variable-projection loop)")

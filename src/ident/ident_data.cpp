@@ -4,8 +4,18 @@
 
 #include "t3tune/io/atomic_file.hpp"
 #include "t3tune/io/input_error.hpp"
+#include "t3tune/sim/reference.hpp"
 
 namespace t3tune {
+
+const char* IdentFrameToString(IdentFrame frame) { return frame == IdentFrame::kError ? "error" : "plant"; }
+
+bool StringToIdentFrame(const std::string& name, IdentFrame* frame) {
+  if (name == "plant") *frame = IdentFrame::kPlant;
+  else if (name == "error") *frame = IdentFrame::kError;
+  else return false;
+  return true;
+}
 
 bool IdentSplitOptions::IsValid(std::string* why) const {
   if (!(block_seconds > 0.0) || !std::isfinite(block_seconds)) {
@@ -47,7 +57,8 @@ void IdentData::Finalise() {
 }
 
 IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& inputs,
-                           const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split) {
+                           const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split,
+                           IdentFrame frame) {
   std::string why;
   if (!differentiator.IsValid(&why)) throw InputError(log.source + ": " + why);
   if (!split.IsValid(&why)) throw InputError(log.source + ": " + why);
@@ -58,7 +69,11 @@ IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& 
   d.input_names = inputs;
   const std::vector<double>& t = log.Time();
   const std::vector<double>& z2 = log.Column("z2");
+  const bool error_frame = frame == IdentFrame::kError;
   const std::vector<double>& z3 = log.Column("z3");
+  // The differentiated state: z3 (plant frame) or e3 (error frame), with e2 for the error frame's known part.
+  const std::vector<double>& state = error_frame ? log.Column("e3") : z3;
+  const std::vector<double>* e2 = error_frame ? &log.Column("e2") : nullptr;
   const std::vector<double>& u1 = log.Column("u1");
   std::vector<const std::vector<double>*> cols;
   for (const std::string& name : inputs) cols.push_back(&log.Column(name));
@@ -67,7 +82,7 @@ IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& 
   for (const IdentSegment& seg : log.segments) {
     if (seg.NumRows() < differentiator.degree + 2) continue;
     const SmoothedSignal z3s =
-        SmoothDifferentiate(&t[static_cast<size_t>(seg.begin)], &z3[static_cast<size_t>(seg.begin)], seg.NumRows(),
+        SmoothDifferentiate(&t[static_cast<size_t>(seg.begin)], &state[static_cast<size_t>(seg.begin)], seg.NumRows(),
                             log.median_step, differentiator);
     ++d.num_segments;
     long last_block = -1;
@@ -82,7 +97,12 @@ IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& 
       }
       d.runs.back().end = sample + 1;
       for (const auto* c : cols) d.x.push_back((*c)[k]);
-      d.y.push_back(z3s.derivative[local] - z2[k] * u1[k]);
+      if (error_frame) {
+        const double u1d = Reference::U1d(t[k]);
+        d.y.push_back(z3s.derivative[local] - (*e2)[k] * u1d - z2[k] * (u1[k] - u1d));
+      } else {
+        d.y.push_back(z3s.derivative[local] - z2[k] * u1[k]);
+      }
       if (truth != nullptr) d.truth.push_back((*truth)[k]);
       d.t.push_back(t[k]);
       d.z3.push_back(z3[k]);

@@ -208,8 +208,25 @@ std::vector<int> IdentifyOptions::MfsPerInput() const {
   return mfs;
 }
 
+IdentifyOptions CaseStudyIdentifyOptions(FlsType type) {
+  IdentifyOptions o;
+  o.type = type;
+  o.inputs = {"z1", "z2", "z3", "t"};
+  o.mfs = {2, 5, 2, 8};
+  o.regularisation.interaction = 1e-2;
+  o.regularisation.shape = 1e-2;
+  o.upper_width_factor = 1.0;
+  o.lower_width_factor = 0.6;
+  o.max_iterations = 30;
+  o.num_threads = 2;
+  return o;
+}
+
 bool IdentifyOptions::IsValid(std::string* why) const {
   if (inputs.empty()) return Fail(why, "IdentifyOptions::inputs is empty; list at least one log column");
+  if (frame == IdentFrame::kError && method != IdentMethod::kEquationError) {
+    return Fail(why, "IdentifyOptions::frame = error needs method = equation (output error integrates z3)");
+  }
   if (mfs.size() != 1 && mfs.size() != inputs.size()) {
     return Fail(why, "IdentifyOptions::mfs has " + std::to_string(mfs.size()) + " entries; expected 1 or " +
                          std::to_string(inputs.size()) + " (one per input)");
@@ -260,7 +277,7 @@ FlsModel Identify(const IdentLog& log, const IdentifyOptions& o, IdentifySummary
   const Clock::time_point start = Clock::now();
   std::string why;
   if (!o.IsValid(&why)) throw InputError(log.source + ": " + why);
-  const IdentData data = PrepareIdentData(log, o.inputs, o.differentiator, o.split);
+  const IdentData data = PrepareIdentData(log, o.inputs, o.differentiator, o.split, o.frame);
   const double prepare = Seconds(start);
   FlsModel model = FitIdentData(data, o, summary);
   summary->prepare_seconds = prepare;
@@ -410,7 +427,8 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
   s->train_truth_rmse = e.train_truth.Value();
   s->validation_truth_rmse = e.validation_truth.Value();
   s->zero_denominators = e.zero_denominators;
-  s->validation_z3_rmse = ValidationZ3Rmse(pv, shape, cons, d, o);
+  // The window simulation integrates z3' = FLS + z2*u1: meaningful only in the plant frame.
+  s->validation_z3_rmse = o.frame == IdentFrame::kPlant ? ValidationZ3Rmse(pv, shape, cons, d, o) : std::nan("");
   s->total_seconds = Seconds(start);
   return pv.ToModel(shape.data(), cons.data());
 }

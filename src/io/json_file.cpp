@@ -13,6 +13,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
     long line = 1;
     for (size_t i = 0; i < e.byte && i < text.size(); ++i) line += text[i] == '\n';
     throw InputError::AtLine(path, line, "not valid JSON (byte " + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number out of the range of a double (1e999)
+    throw InputError(path + ": not valid JSON: " + e.what());
   }
 }
 

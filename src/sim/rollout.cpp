@@ -40,6 +40,21 @@ RolloutWorkspace::RolloutWorkspace(const ControllerConfig& config) : state(confi
 
 RolloutWorkspace::~RolloutWorkspace() = default;
 
+namespace {
+
+// Every number the step reports (a clipped u can be finite while an inner part is not): a trajectory row
+// is written only when all of them are, so trajectory.csv never holds inf or NaN.
+bool AllFinite(const ControllerOutput& o) {
+  const double values[] = {o.u[0],    o.u[1],    o.u_ff[0], o.u_ff[1], o.u_op[0], o.u_op[1],      o.u_c[0], o.u_c[1],
+                           o.e[0],    o.e[1],    o.e[2],    o.fhat,    o.sigma1,  o.sigma1_dot, o.kappa};
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario, RolloutWorkspace* ws,
                        Trajectory* trajectory) {
   std::string why;
@@ -90,7 +105,7 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
     in.ref = Reference::Sample(plant, t, x[3]);
     for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + x[i] + measurement.Next();
     const ControllerOutput out = Step(c, in, &ws->state, &ws->controller);
-    if (!std::isfinite(out.u[0]) || !std::isfinite(out.u[1]) || !std::isfinite(out.fhat)) {
+    if (!AllFinite(out)) {
       fail(t, Format("non-finite controller output at t = %.6g%.0s", t, 0.0));
       break;
     }

@@ -173,8 +173,8 @@ class FlsWorkspace {
   std::vector<const T*> upper_rows_, lower_rows_;     // [lane] row of d^p, for level counts not fixed
   std::vector<T> ones_row_;                           // d^p of a padding lane: membership 1 - 1 = 0
   std::vector<T> upper_candidate_, lower_candidate_;  // [MF of one input] normalised distances
-  std::vector<T> prefix_;         // [depth][level]
-  std::vector<T> level_scratch_;  // 4 x [level], for level counts not known at compile time
+  std::vector<T> prefix_;         // [depth][lane], for level counts not fixed at compile time
+  std::vector<T> level_scratch_;  // 4 x [lane], likewise
 };
 
 namespace fls_internal {
@@ -208,9 +208,9 @@ void ForEachRulePrefix(int i, int n, int nq_dynamic, const int* rule_stride, con
   }
 }
 
-// The evaluator. kLevels > 0 fixes the number of distinct levels at compile time (the per-level loops unroll
-// and the accumulators stay in registers); kLevels == 0 reads it from the layout. Math is the log/exp batch
-// policy of UnitPowers.
+// The evaluator. kLevels > 0 fixes the lanes per slot (LevelLanes of the distinct levels) at compile time: the
+// per-level loops unroll and the accumulators stay in registers. kLevels == 0 reads it from the workspace.
+// Math is the log/exp batch policy of UnitPowers.
 template <typename T, int kLevels, typename Math>
 T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
                  FlsRegressor<T>* regressor) {

@@ -16,6 +16,16 @@
 
 namespace t3tune {
 
+// Which quantity is fitted.
+//   kPlant: y = z3' - z2*u1 = F(z) + d, the plant frame of SPEC section 6 (the default);
+//   kError: y = e3' - e2*u1d - z2*(u1 - u1d) = F(z) - F(zd) + d, the error frame of the closed loop, which is
+//           what the controller's estimator needs (SPEC section 1). The log must have e1, e2, e3 (measured
+//           z - zd); u1d = exp(-5 t) is the reference input (sim/reference.hpp); F_true, when present, is
+//           read as the truth of that quantity. Only the equation-error method uses it.
+enum class IdentFrame { kPlant, kError };
+const char* IdentFrameToString(IdentFrame frame);  // "plant", "error"
+bool StringToIdentFrame(const std::string& name, IdentFrame* frame);
+
 struct IdentSplitOptions {
   double block_seconds = 0.5;  // > 0
   int validation_every = 5;    // 0: no validation; 1 is not allowed (nothing to train on); else >= 2
@@ -48,6 +58,7 @@ struct IdentData {
 
 // Throws InputError (naming the log's file and header line) for unknown or forbidden inputs.
 IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& inputs,
-                           const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split);
+                           const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split,
+                           IdentFrame frame = IdentFrame::kPlant);
 
 }  // namespace t3tune

@@ -56,6 +56,7 @@ struct IdentifyOptions {
   std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
   std::vector<FlsSlice> slices;      // empty: the SPEC defaults of the type
   IdentMethod method = IdentMethod::kEquationError;
+  IdentFrame frame = IdentFrame::kPlant;  // what is fitted (ident_data.hpp); kError needs the equation error
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;           // in units of y (> 0)
   IdentDerivatives derivatives = IdentDerivatives::kAutomatic;
@@ -109,6 +110,11 @@ struct IdentifySummary {
   std::string FullReport() const;   // everything, including Ceres' full report
   nlohmann::json ToJson() const;
 };
+
+// The settings docs/identification.md documents for trajectory logs of the case study (inputs z1, z2, z3, t;
+// 2x5x2x8 MFs; interaction and shape priors 1e-2; initial widths 1.0 / 0.6 of the spacing; 30 iterations;
+// 2 threads): what the Table 2 test and `t3tune run` use.
+IdentifyOptions CaseStudyIdentifyOptions(FlsType type);
 
 // Throws InputError when the options are invalid or the inputs do not fit the log.
 FlsModel Identify(const IdentLog& log, const IdentifyOptions& options, IdentifySummary* summary);

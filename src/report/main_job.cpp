@@ -1,0 +1,277 @@
+#include "t3tune/report/main_job.hpp"
+
+#include <chrono>
+#include <cstdarg>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "t3tune/deploy/c_code.hpp"
+#include "t3tune/deploy/controller_c_generator.hpp"
+#include "t3tune/deploy/parameter_file.hpp"
+#include "t3tune/ident/identify.hpp"
+#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/io/csv_table.hpp"
+#include "t3tune/io/input_error.hpp"
+#include "t3tune/io/json_file.hpp"
+#include "t3tune/io/model_file.hpp"
+#include "t3tune/report/model_plots.hpp"
+#include "t3tune/report/run_plots.hpp"
+#include "t3tune/report/table2_experiment.hpp"
+#include "t3tune/sim/noise.hpp"
+#include "t3tune/sim/rollout.hpp"
+#include "t3tune/tune/rollout_problem.hpp"
+#include "t3tune/tune/tune_outputs.hpp"
+#include "t3tune/tune/tuning_spec.hpp"
+
+#ifdef T3TUNE_WITH_OPENMP
+#include <omp.h>
+#endif
+
+namespace t3tune {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+void Progress(const char* what) { std::fprintf(stderr, "t3tune run: %s\n", what); }
+
+std::string Line(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Line(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof(buf), fmt, args);
+  va_end(args);
+  return std::string(buf) + "\n";
+}
+
+// Step 1: T1/T2/T3 on the committed logs, validation RMSE against F_true.
+std::string IdentificationTable(const MainJobOptions& o, MainJobReport* report) {
+  const char* kLogs[3] = {"case_study_var0.csv", "case_study_var0.05.csv", "case_study_var0.1.csv"};
+  const double kVariance[3] = {0.0, 0.05, 0.1};
+  const double kPaper[3][3] = {{0.2653, 1.4714, 7.1021}, {0.2570, 1.0421, 3.8156}, {0.1407, 0.3217, 0.5301}};
+  std::string text =
+      "Identification (committed logs, F + d on inputs z1, z2, z3, t; 2x5x2x8 MFs; validation RMSE vs F_true):\n";
+  text += Line("  %-8s | %-17s | %-17s | %-17s", "variance", "T1 (paper)", "T2 (paper)", "T3 (paper)");
+  CsvTable table;
+  std::vector<double> col_var, col_type, col_rmse, col_paper;
+  for (int v = 0; v < 3; ++v) {
+    const std::string path = o.datasets_dir + "/" + kLogs[v];
+    const IdentLog log = ReadIdentLog(path);
+    char row[256];
+    int len = std::snprintf(row, sizeof(row), "  %-8g |", kVariance[v]);
+    for (int k = 0; k < 3; ++k) {
+      IdentifyOptions io = CaseStudyIdentifyOptions(static_cast<FlsType>(k));
+      IdentifySummary s;
+      Identify(log, io, &s);
+      len += std::snprintf(row + len, sizeof(row) - static_cast<size_t>(len), " %7.4f (%6.4f)  |",
+                           s.validation_truth_rmse, kPaper[k][v]);
+      col_var.push_back(kVariance[v]);
+      col_type.push_back(k + 1);
+      col_rmse.push_back(s.validation_truth_rmse);
+      col_paper.push_back(kPaper[k][v]);
+    }
+    text += std::string(row) + "\n";
+  }
+  table.AddColumn("variance", col_var);
+  table.AddColumn("type", col_type);
+  table.AddColumn("validation_rmse_vs_truth", col_rmse);
+  table.AddColumn("paper_rmse", col_paper);
+  const std::string path = o.out_dir + "/identification/table.csv";
+  WriteCsvAtomic(path, table);
+  report->artefacts.push_back(path);
+  return text;
+}
+
+// Step 2a: the robot log. The closed loop runs with process noise; the logged states carry measurement noise.
+std::string WriteRobotLog(const MainJobOptions& o, MainJobReport* report) {
+  SimConfig c = DefaultSimConfig(ControllerPreset::kDefault);
+  c.scenario.process_noise_variance = 0.05;
+  c.scenario.process_seed = o.seed;
+  RolloutWorkspace ws(c.controller);
+  Trajectory traj;
+  const RolloutResult r = Simulate(c.controller, c.scenario, &ws, &traj);
+  if (r.diverged()) throw std::runtime_error("the logging run diverged: " + r.reason);
+  CsvTable full = TrajectoryToCsv(traj);
+  CsvTable log;
+  GaussianNoise noise(o.seed + 100, 1e-4);
+  const std::vector<std::string> states = {"z1", "z2", "z3"};
+  log.AddColumn("t", full.Column("t", "trajectory"));
+  std::vector<std::vector<double>> measured(3);
+  for (int i = 0; i < 3; ++i) {
+    measured[static_cast<size_t>(i)] = full.Column(states[static_cast<size_t>(i)], "trajectory");
+    for (double& v : measured[static_cast<size_t>(i)]) v += noise.Next();
+  }
+  for (int i = 0; i < 3; ++i) log.AddColumn(states[static_cast<size_t>(i)], measured[static_cast<size_t>(i)]);
+  log.AddColumn("u1", full.Column("u1", "trajectory"));
+  log.AddColumn("u2", full.Column("u2", "trajectory"));
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> e = measured[static_cast<size_t>(i)];
+    const std::vector<double>& zd = full.Column("zd" + std::to_string(i + 1), "trajectory");
+    for (size_t k = 0; k < e.size(); ++k) e[k] -= zd[k];
+    log.AddColumn("e" + std::to_string(i + 1), e);
+  }
+  log.AddColumn("F_true", full.Column("F_true", "trajectory"));
+  const std::string path = o.out_dir + "/identification/robot_log.csv";
+  WriteCsvAtomic(path, log);
+  report->artefacts.push_back(path);
+  return path;
+}
+
+// Step 2b: the controller's estimator from the log, in error coordinates.
+FlsModel IdentifyEstimator(const MainJobOptions& o, const std::string& log_path, MainJobReport* report,
+                           std::string* text) {
+  const IdentLog log = ReadIdentLog(log_path);
+  IdentifyOptions io;
+  io.type = FlsType::kT3;
+  io.frame = IdentFrame::kError;
+  io.inputs = {"e1", "e3"};
+  io.mfs = {5};
+  io.num_threads = 1;
+  IdentifySummary s;
+  FlsModel m = Identify(log, io, &s);
+  const std::string path = o.out_dir + "/identification/estimator_model.json";
+  WriteModelFile(path, m);
+  WriteJsonFileAtomic(o.out_dir + "/identification/estimator_report.json", s.ToJson());
+  report->artefacts.push_back(path);
+  report->artefacts.push_back(o.out_dir + "/identification/estimator_report.json");
+  *text += Line("Estimator identified from the closed-loop robot log (T3, inputs e1, e3, 5 x 5 MFs, error frame):");
+  *text += Line("  validation RMSE vs logged target %.4f, vs the clean Delta %.4f (%d samples, %.2f s)",
+                s.validation_rmse, s.validation_truth_rmse, s.num_samples, s.total_seconds);
+  return m;
+}
+
+}  // namespace
+
+bool MainJobOptions::IsValid(std::string* why) const {
+  if (out_dir.empty()) return (*why = "MainJobOptions::out_dir is empty"), false;
+  if (tune_evaluations < 1) return (*why = "MainJobOptions::tune_evaluations must be >= 1"), false;
+  if (compare_seeds < 1) return (*why = "MainJobOptions::compare_seeds must be >= 1"), false;
+  if (threads < 0) return (*why = "MainJobOptions::threads must be >= 0"), false;
+  return true;
+}
+
+MainJobReport RunMainJob(const MainJobOptions& options) {
+  MainJobOptions o = options;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(why);
+  if (o.spec_path.empty()) o.spec_path = std::string(T3TUNE_SOURCE_DIR) + "/tuning/paper.yaml";
+  if (o.datasets_dir.empty()) o.datasets_dir = std::string(T3TUNE_SOURCE_DIR) + "/datasets";
+  int threads = o.threads;
+#ifdef T3TUNE_WITH_OPENMP
+  if (threads == 0) threads = omp_get_max_threads();
+#else
+  threads = 1;
+#endif
+  const auto start = Clock::now();
+  MainJobReport report;
+  std::string& text = report.text;
+  text += Line("t3tune main job: the paper's case study (F = z1 + z2^2 + z3, d = sin(0.1 pi t), T = 10 s)");
+  text += "\n";
+
+  if (o.identification_table) {
+    Progress("identifying T1/T2/T3 models of the committed logs ...");
+    text += IdentificationTable(o, &report) + "\n";
+  }
+  Progress("logging a closed-loop run and identifying the estimator ...");
+  const std::string log_path = WriteRobotLog(o, &report);
+  const FlsModel estimator = IdentifyEstimator(o, log_path, &report, &text);
+  text += "\n";
+
+  Progress("tuning the gains with the identified estimator in the loop ...");
+  TuningSpec spec = ReadTuningSpec(o.spec_path);
+  for (SpecScenario& s : spec.scenarios) s.config.controller.SetEstimatorModel(estimator);
+  spec.options.max_evaluations = o.tune_evaluations;
+  spec.options.num_threads = threads;
+  spec.options.seed = o.seed;
+  spec.options.checkpoint_path = o.out_dir + "/tune/checkpoint.json";
+  RolloutProblem problem(spec);
+  TuneSummary tune;
+  Tune(spec.options, &problem, &tune);
+  WriteTuneOutputs(o.out_dir + "/tune", spec, tune);
+  for (const char* f : {"tuned.json", "history.csv", "summary.json"}) report.artefacts.push_back(o.out_dir + "/tune/" + f);
+  const ControllerConfig default_controller = problem.ControllerAt(tune.initial.x, 0);
+  const ControllerConfig tuned_controller = problem.ControllerAt(tune.best.x, 0);
+  report.default_cost = tune.initial_cost();
+  report.tuned_cost = tune.best_cost();
+  text += Line("Tuning (%s, %zu scenarios, %d evaluations, %.1f s on %d threads):", o.spec_path.c_str(),
+               spec.scenarios.size(), tune.evaluations, tune.wall_seconds, threads);
+  text += Line("  cost: default gains %.4f -> tuned %.4f (%.1f %% lower)", tune.initial_cost(), tune.best_cost(),
+               100.0 * (1.0 - tune.best_cost() / tune.initial_cost()));
+
+  Progress("exporting the tuned controller ...");
+  ParameterFile pf;
+  pf.controller = tuned_controller;
+  pf.provenance.spec = o.spec_path;
+  pf.provenance.seed = o.seed;
+  pf.provenance.cost = tune.best_cost();
+  pf.provenance.date = UtcTimestamp();
+  pf.provenance.source = "t3tune run";
+  const std::string params_path = o.out_dir + "/export/t3tune_controller_params.json";
+  WriteParameterFile(params_path, pf);
+  report.artefacts.push_back(params_path);
+  CCodeOptions co;
+  co.name = "t3tune_controller";
+  co.provenance = "tuned by t3tune run; parameters: " + params_path;
+  for (const std::string& p : WriteCCode(o.out_dir + "/export", GenerateControllerC(tuned_controller, co), false)) {
+    report.artefacts.push_back(p);
+  }
+
+  Progress("simulating the case study with the default and the tuned controller ...");
+  SimConfig base = DefaultSimConfig(ControllerPreset::kDefault);
+  std::vector<LabelledTable> runs;
+  text += Line("Case study (e(0) = [1, 0, 1], no noise; the disturbance imposes a tracking floor of about 0.7):");
+  text += Line("  %-8s %-10s %-14s %-10s %-10s %-10s", "gains", "status", "tracking_rmse", "energy", "peak_u",
+               "saturated");
+  for (int k = 0; k < 2; ++k) {
+    const ControllerConfig& c = k == 0 ? default_controller : tuned_controller;
+    const char* label = k == 0 ? "default" : "tuned";
+    RolloutWorkspace ws(c);
+    Trajectory traj;
+    const RolloutResult r = Simulate(c, base.scenario, &ws, &traj);
+    text += Line("  %-8s %-10s %-14.4f %-10.3f %-10.3f %.2f %%", label, RolloutStatusToString(r.status),
+                 r.metrics.tracking_rmse, r.metrics.energy, r.metrics.peak_u, 100.0 * r.metrics.saturated_fraction);
+    (k == 0 ? report.default_tracking_rmse : report.tuned_tracking_rmse) = r.metrics.tracking_rmse;
+    (k == 0 ? report.default_energy : report.tuned_energy) = r.metrics.energy;
+    const std::string path = o.out_dir + "/simulate/" + label + "_trajectory.csv";
+    CsvTable csv = TrajectoryToCsv(traj);
+    WriteCsvAtomic(path, csv);
+    report.artefacts.push_back(path);
+    runs.push_back({label, path, std::move(csv)});
+  }
+
+  Progress("running the Table 2 experiment ...");
+  Table2Options t2;
+  t2.seeds = o.compare_seeds;
+  t2.threads = threads;
+  t2.controller = tuned_controller;
+  const Table2Result table2 = RunTable2Experiment(t2);
+  WriteCsvAtomic(o.out_dir + "/compare/table2.csv", table2.ToCsv());
+  WriteJsonFileAtomic(o.out_dir + "/compare/table2.json", table2.ToJson());
+  report.artefacts.push_back(o.out_dir + "/compare/table2.csv");
+  report.artefacts.push_back(o.out_dir + "/compare/table2.json");
+  text += "\n" + Line("Table 2 in closed loop (tuned gains, estimator seeded by the identified model, %d seeds):",
+                      o.compare_seeds) +
+          table2.FormatTable();
+
+  if (o.plots) {
+    Progress("drawing the figures ...");
+    std::vector<std::string> figs = PlotTrajectories(runs, o.out_dir + "/plots");
+    PlotModelMembership(estimator, o.out_dir + "/plots/membership.png");
+    figs.push_back(o.out_dir + "/plots/membership.png");
+    figs.push_back(PlotTuningHistory({"history", o.out_dir + "/tune/history.csv", TuneHistoryTable(tune)},
+                                     o.out_dir + "/plots"));
+    figs.push_back(PlotTable2({"table2", "table2", table2.ToCsv()}, o.out_dir + "/plots"));
+    report.artefacts.insert(report.artefacts.end(), figs.begin(), figs.end());
+    text += "\nPlots: " + o.out_dir + "/plots/ (errors, inputs, sliding, estimate, membership, tuning_history, table2)\n";
+  }
+  text += Line("Export: %s and %s/export/t3tune_controller.{h,c}", params_path.c_str(), o.out_dir.c_str());
+  text += Line("Done in %.1f s.", Seconds(start));
+  WriteFileAtomic(o.out_dir + "/report.txt", text);
+  report.artefacts.push_back(o.out_dir + "/report.txt");
+  return report;
+}
+
+}  // namespace t3tune

@@ -1,0 +1,71 @@
+// The main job end to end on a reduced budget: every artefact exists and parses, and tuning improved the cost.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "t3tune/deploy/parameter_file.hpp"
+#include "t3tune/io/csv_table.hpp"
+#include "t3tune/io/json_file.hpp"
+#include "t3tune/io/model_file.hpp"
+
+namespace t3tune {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsPng(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  char magic[4] = {};
+  f.read(magic, 4);
+  return std::string(magic + 1, 3) == "PNG";
+}
+
+TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
+  const fs::path dir = fs::temp_directory_path() / "t3tune_main_job_test";
+  fs::remove_all(dir);
+  const std::string cmd = std::string(T3TUNE_BINARY) + " run --out " + dir.string() +
+                          " --evaluations 25 --seeds 2 > " + (dir.string() + ".stdout") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << dir.string() << ".stdout";
+
+  const CsvTable table = ReadCsv((dir / "identification/table.csv").string());
+  EXPECT_EQ(table.NumRows(), 9u);
+  const CsvTable log = ReadCsv((dir / "identification/robot_log.csv").string());
+  EXPECT_EQ(log.NumRows(), 10001u);
+  const FlsModel estimator = ReadModelFile((dir / "identification/estimator_model.json").string());
+  EXPECT_EQ(estimator.type, FlsType::kT3);
+  EXPECT_EQ(estimator.NumRules(), 25);
+
+  const nlohmann::json summary = ReadJsonFile((dir / "tune/summary.json").string());
+  const double initial = summary.at("initial_cost").get<double>();
+  const double best = summary.at("best_cost").get<double>();
+  EXPECT_TRUE(std::isfinite(initial));
+  EXPECT_LT(best, initial);
+  const CsvTable history = ReadCsv((dir / "tune/history.csv").string());
+  EXPECT_EQ(history.NumRows(), 26u);  // the initial point + 25
+  EXPECT_EQ(ReadJsonFile((dir / "tune/tuned.json").string()).at("format"), "t3tune-tuned/1");
+
+  const ParameterFile pf = ReadParameterFile((dir / "export/t3tune_controller_params.json").string());
+  EXPECT_EQ(pf.provenance.cost.value(), best);
+  EXPECT_TRUE(fs::file_size(dir / "export/t3tune_controller.c") > 1000);
+  EXPECT_TRUE(fs::exists(dir / "export/t3tune_controller.h"));
+
+  for (const char* run : {"default", "tuned"}) {
+    const CsvTable traj = ReadCsv((dir / "simulate" / (std::string(run) + "_trajectory.csv")).string());
+    EXPECT_EQ(traj.NumRows(), 10001u) << run;
+  }
+  EXPECT_EQ(ReadCsv((dir / "compare/table2.csv").string()).NumRows(), 9u);
+  EXPECT_EQ(ReadJsonFile((dir / "compare/table2.json").string()).at("cells").size(), 9u);
+  for (const char* png : {"errors", "inputs", "sliding", "estimate", "membership", "tuning_history", "table2"}) {
+    EXPECT_TRUE(IsPng(dir / "plots" / (std::string(png) + ".png"))) << png;
+  }
+  EXPECT_TRUE(fs::file_size(dir / "report.txt") > 500);
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+  }
+}
+
+}  // namespace
+}  // namespace t3tune
