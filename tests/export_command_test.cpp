@@ -101,7 +101,7 @@ TEST_F(ExportCommandTest, ExportLoadSimulateGivesTheSameTrajectoryBytes) {
 // must write the same trajectory.csv as simulating the original. Enabled once cmd_simulate.cpp reads parameter
 // files (IsParameterFile / ParameterFileFromJson, see docs/deploy.md); until then --params takes only
 // {"gains": ...} and this test cannot pass.
-TEST_F(ExportCommandTest, DISABLED_SimulateRunsTheExportedParameterFileByteForByte) {
+TEST_F(ExportCommandTest, SimulateRunsTheExportedParameterFileByteForByte) {
   for (const char* preset : {"default", "paper"}) {
     SCOPED_TRACE(preset);
     const std::string a = Path(std::string("a_") + preset), b = Path(std::string("b_") + preset);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/io/csv_table.hpp"
 #include "t3tune/io/input_error.hpp"
 #include "t3tune/io/json_file.hpp"
@@ -25,7 +26,22 @@ void RunSimulate(const SimulateOptions& o) {
   }
   SimConfig config = o.config_path.empty() ? DefaultSimConfig(preset)
                                            : ReadSimConfig(o.config_path, has_preset ? &preset : nullptr);
-  if (!o.params_path.empty()) ApplyGainsJson(ReadJsonFile(o.params_path), o.params_path, &config.controller.gains);
+  if (!o.params_path.empty()) {
+    // A full parameter file (t3tune-params/1, or tune's tuned.json with its whole controller) replaces the
+    // controller; a plain {"gains": {...}} object only sets those gains.
+    const nlohmann::json j = ReadJsonFile(o.params_path);
+    const bool tuned = j.is_object() && j.value("format", "") == kTunedFileFormat;
+    if (IsParameterFile(j) || tuned) {
+      config.controller = (tuned ? ParameterFileFromTunedJson(j, o.params_path)
+                                 : ParameterFileFromJson(j, o.params_path)).controller;
+      if (config.controller.ts != config.scenario.ts) {
+        throw InputError(o.params_path + ": controller.ts = " + std::to_string(config.controller.ts) +
+                         " differs from the scenario's ts = " + std::to_string(config.scenario.ts));
+      }
+    } else {
+      ApplyGainsJson(j, o.params_path, &config.controller.gains);
+    }
+  }
 
   RolloutWorkspace ws(config.controller);
   Trajectory trajectory;

@@ -82,7 +82,7 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + ".png";
   std::string s;
   s += "set terminal pngcairo size " + std::to_string(width) + "," +
-       std::to_string(height_per_panel * static_cast<int>(panels.size())) + " font 'Sans,9'\n";
+       std::to_string(height_per_panel * static_cast<int>(panels.size())) + " noenhanced font 'Sans,9'\n";
   s += "set output " + GnuplotQuote(tmp) + "\n";
   int block = 0;
   for (const FigurePanel& p : panels) {

@@ -66,6 +66,7 @@ std::string PlotTable2(const LabelledTable& t, const std::string& out_dir) {
   for (int k = 1; k <= 3; ++k) {
     const std::string name = "T" + std::to_string(k);
     FigureSeries e{name + " ours", {}, {}}, p{name + " paper", {}, {}, true}, tr{name, {}, {}};
+    e.colour = p.colour = tr.colour = k;
     for (size_t r = 0; r < type.size(); ++r) {
       if (static_cast<int>(type[r]) != k) continue;
       e.x.push_back(var[r]);
