@@ -13,7 +13,12 @@ nlohmann::json ReadJsonFile(const std::string& path) {
     long line = 1;
     for (size_t i = 0; i < e.byte && i < text.size(); ++i) line += text[i] == '\n';
     throw InputError::AtLine(path, line, "not valid JSON (byte " + std::to_string(e.byte) + ")");
-  } catch (const nlohmann::json::exception& e) {  // e.g. a number out of the range of a double (1e999)
+  } catch (const nlohmann::json::out_of_range& e) {  // e.g. 1e999: parsed, but not a double
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InputError(path + ": number out of range (" + what + ")");
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON: " + e.what());
   }
 }

@@ -87,18 +87,7 @@ json ModelToJson(const FlsModel& m) {
   return j;
 }
 
-FlsModel ReadModelFile(const std::string& path) {
-  json j;
-  try {
-    j = ReadJsonFile(path);
-  } catch (const json::out_of_range& e) {  // e.g. 1e999: parsed, but not a double
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw InputError(path + ": number out of range (" + what + ")");
-  }
-  return ModelFromJson(j, path);
-}
+FlsModel ReadModelFile(const std::string& path) { return ModelFromJson(ReadJsonFile(path), path); }
 
 void WriteModelFile(const std::string& path, const FlsModel& model) {
   std::string why;
