@@ -13,6 +13,8 @@
 // kernels pick AVX2/AVX-512 clones at load time).
 #include <benchmark/benchmark.h>
 
+#include "recording_reporter.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -147,24 +149,7 @@ void Prepare() {
   }
 }
 
-class RecordingReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "min") continue;
-      const std::string name = r.run_name.function_name;
-      const double t = r.GetAdjustedCPUTime();
-      auto it = ns_.find(name);
-      if (it == ns_.end() || t < it->second) ns_[name] = t;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  const std::map<std::string, double>& ns() const { return ns_; }
-
- private:
-  std::map<std::string, double> ns_;
-};
+using RecordingReporter = t3tune::bench::RecordingReporter;
 
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 

@@ -11,6 +11,8 @@
 // below) and reported as allocs/eval.
 #include <benchmark/benchmark.h>
 
+#include "recording_reporter.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -266,26 +268,7 @@ void CheckAgreement() {
   }
 }
 
-// Console output plus a record of ns per evaluation for the ratio table.
-class RecordingReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      // The fastest repetition, in CPU time: robust against other load on a shared machine.
-      if (r.error_occurred) continue;
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "min") continue;
-      const std::string name = r.run_name.function_name;
-      const double t = r.GetAdjustedCPUTime();
-      auto it = ns_.find(name);
-      if (it == ns_.end() || t < it->second) ns_[name] = t;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  const std::map<std::string, double>& ns() const { return ns_; }
-
- private:
-  std::map<std::string, double> ns_;
-};
+using RecordingReporter = t3tune::bench::RecordingReporter;
 
 void PrintRatios(const std::map<std::string, double>& ns) {
   std::printf("\n%-30s %10s %16s %16s\n", "case", "ns/eval", "fuzzylite T1 /", "generic loop /");
