@@ -45,12 +45,14 @@ RolloutMetrics MetricsAccumulator::Finish() const {
   return m;
 }
 
+double DivergedCost(double penalty, double progress) {
+  const double p = std::isnan(progress) ? 0.0 : std::min(std::max(progress, 0.0), 1.0);
+  return penalty * (2.0 - 0.5 * p);
+}
+
 double RolloutCost(const RolloutMetrics& m, bool diverged, double diverged_time, double t_final,
                    const CostWeights& w) {
-  if (diverged) {
-    const double frac = t_final > 0.0 ? std::min(std::max(diverged_time / t_final, 0.0), 1.0) : 0.0;
-    return w.max_finite_cost * (2.0 - frac);
-  }
+  if (diverged) return DivergedCost(w.max_finite_cost, t_final > 0.0 ? diverged_time / t_final : 0.0);
   const double c = w.w_rmse * m.tracking_rmse + w.w_energy * m.energy + w.w_saturation * m.saturated_fraction +
                    w.w_total_variation * m.total_variation + w.w_estimation * m.estimation_rmse;
   if (!std::isfinite(c)) return w.max_finite_cost;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "t3tune/sim/metrics.hpp"
+
 namespace t3tune {
 
 const char* TuneAggregateToString(TuneAggregate aggregate) {
@@ -19,8 +21,7 @@ bool StringToTuneAggregate(const std::string& name, TuneAggregate* aggregate) {
 
 double PenalizedScenarioCost(const ScenarioOutcome& outcome, double penalty) {
   if (!outcome.diverged && std::isfinite(outcome.cost)) return std::min(outcome.cost, penalty);
-  const double progress = std::isnan(outcome.progress) ? 0.0 : std::clamp(outcome.progress, 0.0, 1.0);
-  return penalty * (2.0 - 0.5 * progress);
+  return DivergedCost(penalty, outcome.progress);
 }
 
 double AggregateCosts(const std::vector<double>& costs, TuneAggregate aggregate, double quantile) {

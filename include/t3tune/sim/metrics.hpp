@@ -50,8 +50,9 @@ class MetricsAccumulator {
 
 // Cost for tuning: w_rmse * RMSE + w_energy * energy + w_saturation * saturated_fraction
 // + w_total_variation * total_variation + w_estimation * estimation_rmse, capped at max_finite_cost.
-// A diverged rollout costs max_finite_cost * (2 - t_diverged / T): above any finite cost, and worse the
-// earlier it failed (so an optimiser still sees a slope).
+// A diverged rollout costs DivergedCost(max_finite_cost, t_diverged / T), in [1.5, 2] x max_finite_cost: above
+// any finite cost (finite costs are capped at max_finite_cost), and worse the earlier it failed (so an
+// optimiser still sees a slope).
 struct CostWeights {
   double w_rmse = 1.0;
   double w_energy = 0.0;
@@ -60,6 +61,10 @@ struct CostWeights {
   double w_estimation = 0.0;
   double max_finite_cost = 1e6;
 };
+
+// The one rule for pricing divergence (the simulator's RolloutCost and the tuner's PenalizedScenarioCost):
+// penalty * (2 - 0.5 * progress), progress = share of the horizon survived, clamped to [0, 1] (NaN -> 0).
+double DivergedCost(double penalty, double progress);
 
 double RolloutCost(const RolloutMetrics& m, bool diverged, double diverged_time, double t_final,
                    const CostWeights& w);
