@@ -158,14 +158,7 @@ double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v
 
 int main(int argc, char** argv) {
   using namespace t3tune;
-  std::vector<char*> args(argv, argv + argc);
-  std::string reps = "--benchmark_repetitions=5", interleave = "--benchmark_enable_random_interleaving=true",
-              aggregates = "--benchmark_display_aggregates_only=true";
-  args.insert(args.begin() + 1, {reps.data(), interleave.data(), aggregates.data()});
-  argc = static_cast<int>(args.size());
-  argv = args.data();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (!t3tune::bench::InitializeWithTableDefaults(&argc, &argv)) return 1;
   Prepare();
   benchmark::RegisterBenchmark("library_step", BM_Library)->ComputeStatistics("min", Min)->Unit(benchmark::kMillisecond);
   for (const auto& entry : Shared().generated) {

@@ -321,16 +321,7 @@ void RegisterAll() {
 }  // namespace t3tune
 
 int main(int argc, char** argv) {
-  // Defaults for a meaningful table on a shared machine: several repetitions, randomly interleaved, and the
-  // fastest of each kept (command-line flags still override these).
-  std::vector<char*> args(argv, argv + argc);
-  std::string reps = "--benchmark_repetitions=5", interleave = "--benchmark_enable_random_interleaving=true",
-              aggregates = "--benchmark_display_aggregates_only=true";
-  args.insert(args.begin() + 1, {reps.data(), interleave.data(), aggregates.data()});
-  argc = static_cast<int>(args.size());
-  argv = args.data();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (!t3tune::bench::InitializeWithTableDefaults(&argc, &argv)) return 1;
   t3tune::CheckAgreement();
   t3tune::RegisterAll();
   t3tune::RecordingReporter reporter;

@@ -30,4 +30,20 @@ class RecordingReporter : public benchmark::ConsoleReporter {
   std::map<std::string, double> ns_;
 };
 
+// benchmark::Initialize with defaults for a meaningful table on a shared machine: 5 repetitions, randomly
+// interleaved, aggregates only (flags on the command line still override them). Returns false when an
+// argument was not recognised.
+inline bool InitializeWithTableDefaults(int* argc, char*** argv) {
+  static char reps[] = "--benchmark_repetitions=5";
+  static char interleave[] = "--benchmark_enable_random_interleaving=true";
+  static char aggregates[] = "--benchmark_display_aggregates_only=true";
+  static std::vector<char*> args;
+  args.assign(*argv, *argv + *argc);
+  args.insert(args.begin() + 1, {reps, interleave, aggregates});
+  *argc = static_cast<int>(args.size());
+  *argv = args.data();
+  benchmark::Initialize(argc, *argv);
+  return !benchmark::ReportUnrecognizedArguments(*argc, *argv);
+}
+
 }  // namespace t3tune::bench

@@ -51,7 +51,6 @@ std::string Line(const char* fmt, ...) {
 std::string IdentificationTable(const MainJobOptions& o, MainJobReport* report) {
   const char* kLogs[3] = {"case_study_var0.csv", "case_study_var0.05.csv", "case_study_var0.1.csv"};
   const double kVariance[3] = {0.0, 0.05, 0.1};
-  const double kPaper[3][3] = {{0.2653, 1.4714, 7.1021}, {0.2570, 1.0421, 3.8156}, {0.1407, 0.3217, 0.5301}};
   std::string text =
       "Identification (committed logs, F + d on inputs z1, z2, z3, t; 2x5x2x8 MFs; validation RMSE vs F_true):\n";
   text += Line("  %-8s | %-17s | %-17s | %-17s", "variance", "T1 (paper)", "T2 (paper)", "T3 (paper)");
@@ -67,11 +66,11 @@ std::string IdentificationTable(const MainJobOptions& o, MainJobReport* report) 
       IdentifySummary s;
       Identify(log, io, &s);
       len += std::snprintf(row + len, sizeof(row) - static_cast<size_t>(len), " %7.4f (%6.4f)  |",
-                           s.validation_truth_rmse, kPaper[k][v]);
+                           s.validation_truth_rmse, PaperTable2Rmse(io.type, kVariance[v]));
       col_var.push_back(kVariance[v]);
       col_type.push_back(k + 1);
       col_rmse.push_back(s.validation_truth_rmse);
-      col_paper.push_back(kPaper[k][v]);
+      col_paper.push_back(PaperTable2Rmse(io.type, kVariance[v]));
     }
     text += std::string(row) + "\n";
   }
