@@ -249,7 +249,8 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     EXPECT_EQ(second.replayed_evaluations, first.evaluations);
     EXPECT_GT(second.evaluations, first.evaluations);
 
-    // Stopped while replaying (before anything new): the checkpoint and the best so far are kept.
+    // Stopped before resuming: the recorded evaluations are still replayed (whichever thread reaches its start
+    // late), nothing new is simulated, and the checkpoint and the best so far are kept.
     stop = true;
     QuadraticEnsemble p_stopped = MakeQuadratic();
     TuneSummary stopped;
@@ -257,6 +258,7 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     EXPECT_EQ(stopped.termination, TuneTermination::kInterrupted);
     EXPECT_EQ(p_stopped.calls.load(), 0);
     EXPECT_EQ(stopped.evaluations, second.evaluations);
+    EXPECT_EQ(stopped.replayed_evaluations, second.evaluations);
     EXPECT_EQ(stopped.best.cost, second.best.cost);
 
     stop = false;

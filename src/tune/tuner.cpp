@@ -226,13 +226,16 @@ double TuneRun::Objective(unsigned n, const double* u, double* grad, void* data)
 double TuneRun::Evaluate(StartState* st, const double* u) {
   // Whatever is returned after a forced stop is never recorded; keep it finite anyway.
   const double stop_value = 2.0 * options_.divergence_penalty;
-  if (StopNow()) {
-    nlopt_force_stop(st->opt);
-    return stop_value;
-  }
   const size_t k = st->records.size();
   if (k >= static_cast<size_t>(st->max_evaluations)) {
     st->budget_spent = true;
+    nlopt_force_stop(st->opt);
+    return stop_value;
+  }
+  // A recorded evaluation is replayed even after a stop request: replay costs microseconds, and finishing it
+  // makes what a resumed session reports independent of when each start's task got a thread.
+  const bool can_replay = st->replay != nullptr && k < st->replay->size();
+  if (can_replay ? failed_.load() : StopNow()) {
     nlopt_force_stop(st->opt);
     return stop_value;
   }
@@ -241,7 +244,7 @@ double TuneRun::Evaluate(StartState* st, const double* u) {
   rec.index_in_start = static_cast<int>(k);
   rec.u.assign(u, u + vars_.size());
   bool replayed = false;
-  if (st->replay != nullptr && k < st->replay->size()) {
+  if (can_replay) {
     const EvaluationRecord& old = (*st->replay)[k];
     if (old.u != rec.u) {
       throw InputError(options_.checkpoint_path + ": starts[" + std::to_string(st->index) + "][" +
