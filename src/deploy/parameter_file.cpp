@@ -10,6 +10,7 @@
 #include "t3tune/io/input_error.hpp"
 #include "t3tune/io/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "t3tune/io/sim_config.hpp"
 
 namespace t3tune {
 namespace {
@@ -116,12 +117,6 @@ ParameterProvenance ProvenanceFromJson(const json& j, const std::string& source)
   return p;  // extra provenance keys are allowed: it is information, not configuration
 }
 
-json GainsToJson(const ControllerGains& g) {
-  json j = json::object();
-  for (const GainInfo& info : ControllerGainInfo()) j[info.name] = g[info.id];
-  return j;
-}
-
 std::string KnownGainNames() {
   std::string s;
   for (const GainInfo& info : ControllerGainInfo()) s += std::string(s.empty() ? "" : ", ") + info.name;
@@ -152,11 +147,6 @@ ControllerGains GainsFromJson(const json& j, const std::string& source, const Co
   return g;
 }
 
-json PartsToJson(const ControllerParts& p) {
-  return {{"feedforward", p.feedforward}, {"optimal", p.optimal},       {"compensator", p.compensator},
-          {"estimator", p.estimator},     {"adaptation", p.adaptation}, {"saturation", p.saturation}};
-}
-
 ControllerParts PartsFromJson(const json& j, const std::string& source) {
   ObjectReader r(j, source, "controller.parts");
   ControllerParts p;
@@ -168,24 +158,6 @@ ControllerParts PartsFromJson(const json& j, const std::string& source) {
   p.saturation = r.Bool("saturation");
   r.RejectUnknown();
   return p;
-}
-
-json ControllerToJson(const ControllerConfig& c) {
-  json j;
-  j["preset"] = ControllerPresetToString(c.preset);
-  j["ts"] = c.ts;
-  j["u_max"] = c.u_max;
-  j["parts"] = PartsToJson(c.parts);
-  j["optimal_inputs"] = OptimalInputsToString(c.optimal_inputs);
-  j["compensator_channel"] = CompensatorChannelToString(c.compensator_channel);
-  j["couple_u1"] = c.couple_u1;
-  j["compensator_zeta"] = c.compensator_zeta;
-  j["anti_windup"] = c.anti_windup;
-  j["sigma_dot_source"] = SigmaDotSourceToString(c.sigma_dot_source);
-  j["adaptation_signal"] = AdaptationSignalToString(c.adaptation_signal);
-  j["estimator_target"] = EstimatorTargetToString(c.estimator_target);
-  j["gains"] = GainsToJson(c.gains);
-  return j;
 }
 
 ControllerConfig ControllerFromJson(const json& j, const json& model_json, const std::string& source) {
@@ -341,7 +313,7 @@ json ParameterFileToJson(const ParameterFile& pf) {
   json j;
   j["format"] = kParameterFileFormat;
   j["provenance"] = ProvenanceToJson(pf.provenance);
-  j["controller"] = ControllerToJson(pf.controller);
+  j["controller"] = ControllerSettingsToJson(pf.controller);
   j["model"] = ModelToJson(EstimatorModelInUse(pf.controller.estimator));
   return j;
 }

@@ -253,7 +253,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
           {"divergence_bound", s.divergence_bound}};
 }
 
-nlohmann::json ControllerConfigToJson(const ControllerConfig& c) {
+nlohmann::json ControllerSettingsToJson(const ControllerConfig& c) {
   nlohmann::json gains = nlohmann::json::object();
   for (const GainInfo& info : ControllerGainInfo()) gains[info.name] = c.gains[info.id];
   return {{"preset", ControllerPresetToString(c.preset)},
@@ -272,10 +272,15 @@ nlohmann::json ControllerConfigToJson(const ControllerConfig& c) {
           {"sigma_dot_source", SigmaDotSourceToString(c.sigma_dot_source)},
           {"adaptation_signal", AdaptationSignalToString(c.adaptation_signal)},
           {"estimator_target", EstimatorTargetToString(c.estimator_target)},
-          {"estimator_model", ModelToJson(c.estimator.model)},
           {"u_max", c.u_max},
           {"ts", c.ts},
           {"gains", gains}};
+}
+
+nlohmann::json ControllerConfigToJson(const ControllerConfig& c) {
+  nlohmann::json j = ControllerSettingsToJson(c);
+  j["estimator_model"] = ModelToJson(c.estimator.model);
+  return j;
 }
 
 }  // namespace t3tune

@@ -58,8 +58,12 @@ SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source
 // `source` and the key.
 void ApplyGainsJson(const nlohmann::json& j, const std::string& source, ControllerGains* gains);
 
-// For summaries and parameter files: the scenario and the controller composition as JSON.
+// For summaries and parameter files: the scenario and the controller composition as JSON. The one controller
+// serialiser: ControllerSettingsToJson writes the composition and every gain (the parameter file's
+// "controller" object, read back by deploy/parameter_file.hpp), ControllerConfigToJson adds the estimator's
+// model as "estimator_model" (summaries, tuned.json).
 nlohmann::json ScenarioToJson(const Scenario& s);
+nlohmann::json ControllerSettingsToJson(const ControllerConfig& c);
 nlohmann::json ControllerConfigToJson(const ControllerConfig& c);
 
 }  // namespace t3tune
