@@ -1,13 +1,15 @@
 // Identification speed: fit a T3 FLS (2 inputs x 5 MFs, K = 3: 30 shape + 50 consequent = 80 parameters)
-// to 10 000 samples of sin(x1) + 0.5 x2^2 - 0.3 x1 x2 on [-2, 2]^2, with the library's automatic derivatives
-// (Jets seeded on the MFs each sample touches + the exact regressor for the consequents) and with Ceres'
-// forward differences of the same residuals, in the same run. Prints fit time, iterations, the RMSE on a
-// clean 101 x 101 test grid, residual/Jacobian evaluation rates, and the ratios.
+// to 10 000 samples of sin(x1) + 0.5 x2^2 - 0.3 x1 x2 on [-2, 2]^2 with the three Jacobians in the same run:
+// analytic (FlsShapeGradient's hand-derived shape gradient + the exact regressor; the default), automatic
+// (Jets seeded on the MFs each sample touches + the exact regressor) and Ceres' forward differences of the
+// same residuals. Prints fit time (wall and process CPU), iterations, the RMSE on a clean 101 x 101 test
+// grid, residual/Jacobian evaluation rates, and the ratios.
 // Reference for scale (issue 4): scipy least_squares (trf, 2-point) ~28 s at test RMSE 0.012.
 // Both problems are fitted: "varpro" (consequents projected out, Ceres over the 30 MF parameters; the
 // default) and "joint" (all 80 parameters). Options as identify's defaults, function tolerance 1e-3.
 //
 //   build-*/bench/ident_bench [--threads N]
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -108,8 +110,10 @@ int main(int argc, char** argv) {
   std::printf("(resid/s and jac rows/s: sample residuals and Jacobian rows per second inside Ceres' evaluations)\n");
   std::printf("%-18s %9s %9s %6s %-16s %10s %13s %12s %12s\n", "problem, jacobian", "fit [s]", "cpu [s]", "iters", "termination",
               "test RMSE", "LS-start RMSE", "resid/s", "jac rows/s");
-  const Row rows[4] = {Fit(d, true, t3tune::IdentDerivatives::kAutomatic, threads),
+  const Row rows[6] = {Fit(d, true, t3tune::IdentDerivatives::kAnalytic, threads),
+                       Fit(d, true, t3tune::IdentDerivatives::kAutomatic, threads),
                        Fit(d, true, t3tune::IdentDerivatives::kNumeric, threads),
+                       Fit(d, false, t3tune::IdentDerivatives::kAnalytic, threads),
                        Fit(d, false, t3tune::IdentDerivatives::kAutomatic, threads),
                        Fit(d, false, t3tune::IdentDerivatives::kNumeric, threads)};
   for (const Row& r : rows) {
@@ -117,16 +121,36 @@ int main(int argc, char** argv) {
                 r.cpu_seconds, r.iterations,
                 r.termination.c_str(), r.rmse, r.initial_rmse, r.residual_rate, r.jacobian_rate);
   }
-  std::printf("varpro: automatic vs numeric fit time %.1fx, Jacobian rows/s %.1fx\n", rows[1].seconds / rows[0].seconds,
-              rows[0].jacobian_rate / rows[1].jacobian_rate);
-  std::printf("joint:  automatic vs numeric fit time %.1fx, Jacobian rows/s %.1fx\n", rows[3].seconds / rows[2].seconds,
-              rows[2].jacobian_rate / rows[3].jacobian_rate);
-  std::printf("varpro vs joint (automatic): fit time %.1fx\n", rows[2].seconds / rows[0].seconds);
-  for (int k : {0, 2}) {
-    std::printf("%s vs scipy least_squares (28 s, RMSE 0.012, issue 4): %.0fx by wall time, %.0fx by CPU time, "
-                "RMSE %.4f\n",
-                rows[k].name.c_str(), 28.0 / rows[k].seconds, 28.0 / rows[k].cpu_seconds, rows[k].rmse);
+  // rows: 0-2 varpro analytic / automatic / numeric, 3-5 joint likewise.
+  for (int b : {0, 3}) {
+    std::printf("%s: analytic vs automatic (Jets) fit time %.1fx, Jacobian rows/s %.1fx; "
+                "automatic vs numeric fit time %.1fx, Jacobian rows/s %.1fx\n",
+                b == 0 ? "varpro" : "joint ", rows[b + 1].seconds / rows[b].seconds,
+                rows[b].jacobian_rate / rows[b + 1].jacobian_rate, rows[b + 2].seconds / rows[b + 1].seconds,
+                rows[b + 1].jacobian_rate / rows[b + 2].jacobian_rate);
   }
+  std::printf("default (varpro analytic) vs joint analytic: fit time %.1fx\n", rows[3].seconds / rows[0].seconds);
+  for (int k : {0, 1, 3, 4}) {
+    std::printf("%-17s vs scipy least_squares (28 s, RMSE 0.012, issue 4): %3.0fx by wall time, %3.0fx by CPU time, "
+                "RMSE %.4f%s\n",
+                rows[k].name.c_str(), 28.0 / rows[k].seconds, 28.0 / rows[k].cpu_seconds, rows[k].rmse,
+                k == 0 ? "  <- default" : "");
+  }
+  // Iteration counts depend on the LM path, which a different sample set changes (13 to 23 iterations
+  // seen): the default on five more data sets, so that the headline is not one lucky draw.
+  double worst_seconds = 0.0, worst_cpu = 0.0, worst_rmse = 0.0;
+  int min_iterations = 1 << 30, max_iterations = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Row r = Fit(MakeData(10000, seed), true, t3tune::IdentDerivatives::kAnalytic, threads);
+    worst_seconds = std::max(worst_seconds, r.seconds);
+    worst_cpu = std::max(worst_cpu, r.cpu_seconds);
+    worst_rmse = std::max(worst_rmse, r.rmse);
+    min_iterations = std::min(min_iterations, r.iterations);
+    max_iterations = std::max(max_iterations, r.iterations);
+  }
+  std::printf("default on 5 other data seeds: slowest %.3f s wall (%.0fx), %.3f s CPU, %d-%d iterations, worst test "
+              "RMSE %.5f\n",
+              worst_seconds, 28.0 / worst_seconds, worst_cpu, min_iterations, max_iterations, worst_rmse);
   std::printf("(wall time is only meaningful on an otherwise idle machine; CPU time is the process's, all threads)\n");
   return 0;
 }

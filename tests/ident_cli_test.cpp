@@ -42,11 +42,19 @@ TEST(IdentCli, GenerateIdentifyEval) {
   EXPECT_EQ(m.NumRules(), 36);
   const nlohmann::json r = ReadJsonFile(report);
   EXPECT_EQ(r["type"], "t2");
+  EXPECT_EQ(r["derivatives"], "analytic");  // the default Jacobian
   EXPECT_EQ(r["samples"]["total"].get<int>(), r["samples"]["train"].get<int>() + r["samples"]["validation"].get<int>());
   EXPECT_GT(r["solver"]["iterations"].get<int>(), 0);
   const double val_truth = r["rmse"]["validation_truth"].get<double>();
   EXPECT_GT(val_truth, 0.0);
   EXPECT_LT(val_truth, 1.0);
+
+  // A bad --derivatives value is an input error (exit 2) naming the choices, and nothing is written.
+  EXPECT_EQ(RunTool("identify --data " + log + " --out " + dir + "bad.json --derivatives jets", stdout_path), 2);
+  EXPECT_NE(ReadFileToString(stdout_path).find("--derivatives: expected analytic, automatic or numeric, got 'jets'"),
+            std::string::npos)
+      << ReadFileToString(stdout_path);
+  EXPECT_FALSE(std::ifstream(dir + "bad.json").good());
 
   // eval on log rows reproduces the library's evaluation of the written model.
   const CsvTable table = ReadCsv(log);

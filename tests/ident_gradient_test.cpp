@@ -1,9 +1,9 @@
-// Ceres' gradient checker (central differences) against the automatic Jacobians of the identification
-// costs: equation error (T1/T2/T3, with and without a robust loss), output error over a window
-// (z3 fed back through the FLS, time as an input), and the variable-projection cost at a zero-residual
-// point (where Kaufman's Jacobian is the exact one): data from the model itself, consequents linear in the
-// grid indices with wbar == wlow, so the smoothing, interaction and tie rows are 0 there too (they keep the
-// inner solve well conditioned).
+// Ceres' gradient checker (central differences) against the Jacobians of the identification costs:
+// equation error (T1/T2/T3, with and without a robust loss, analytic and Jet shape derivatives), output
+// error over a window (z3 fed back through the FLS, time as an input), and the variable-projection cost
+// (analytic and Jet) at a zero-residual point (where Kaufman's Jacobian is the exact one): data from the
+// model itself, consequents linear in the grid indices with wbar == wlow, so the smoothing, interaction and
+// tie rows are 0 there too (they keep the inner solve well conditioned).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,11 +94,14 @@ TEST_P(IdentGradient, EquationErrorMatchesCentralDifferences) {
     x.insert(x.end(), xs, xs + 2);
     y.push_back(rng.Uniform(-1.0, 1.0));
   }
-  EquationErrorCost plain(f.pv.get(), x.data(), y.data(), 30, nullptr);
-  EXPECT_LT(MaxRelativeError(plain, {f.shape.data(), f.cons.data()}), 1e-7);
-  ceres::HuberLoss huber(0.3);
-  EquationErrorCost robust(f.pv.get(), x.data(), y.data(), 30, &huber);
-  EXPECT_LT(MaxRelativeError(robust, {f.shape.data(), f.cons.data()}), 1e-7);
+  for (ShapeDerivatives d : {ShapeDerivatives::kAnalytic, ShapeDerivatives::kJet}) {
+    SCOPED_TRACE(ShapeDerivativesToString(d));
+    EquationErrorCost plain(f.pv.get(), x.data(), y.data(), 30, nullptr, d);
+    EXPECT_LT(MaxRelativeError(plain, {f.shape.data(), f.cons.data()}), 1e-7);
+    ceres::HuberLoss huber(0.3);
+    EquationErrorCost robust(f.pv.get(), x.data(), y.data(), 30, &huber, d);
+    EXPECT_LT(MaxRelativeError(robust, {f.shape.data(), f.cons.data()}), 1e-7);
+  }
 }
 
 TEST_P(IdentGradient, OutputErrorMatchesCentralDifferences) {
@@ -159,11 +162,14 @@ TEST_P(IdentGradient, VariableProjectionMatchesCentralDifferencesAtZeroResidual)
   FlsRegularisation reg;
   reg.ridge = 0.0;
   const LinearPrior prior = ConsequentPrior(*f.pv, reg, 200);
-  VariableProjectionCost cost(f.pv.get(), x.data(), y.data(), 200, &prior, 1);
-  std::vector<double> w(f.cons.size());
-  ASSERT_TRUE(cost.Consequents(f.shape.data(), w.data()));
-  for (size_t k = 0; k < w.size(); ++k) EXPECT_NEAR(w[k], f.cons[k], 1e-8) << k;
-  EXPECT_LT(MaxRelativeError(cost, {f.shape.data()}), 1e-7);
+  for (ShapeDerivatives d : {ShapeDerivatives::kAnalytic, ShapeDerivatives::kJet}) {
+    SCOPED_TRACE(ShapeDerivativesToString(d));
+    VariableProjectionCost cost(f.pv.get(), x.data(), y.data(), 200, &prior, 1, d);
+    std::vector<double> w(f.cons.size());
+    ASSERT_TRUE(cost.Consequents(f.shape.data(), w.data()));
+    for (size_t k = 0; k < w.size(); ++k) EXPECT_NEAR(w[k], f.cons[k], 1e-8) << k;
+    EXPECT_LT(MaxRelativeError(cost, {f.shape.data()}), 1e-7);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Types, IdentGradient, ::testing::Values(FlsType::kT1, FlsType::kT2, FlsType::kT3),

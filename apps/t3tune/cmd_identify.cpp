@@ -1,5 +1,6 @@
 // t3tune identify --data LOG.csv --out M.json [--type t1|t2|t3] [--inputs z1,z2,z3] [--mfs N[,N...]]
-//                 [--method equation|output] [--threads N] [--report R.json]
+//                 [--method equation|output] [--derivatives analytic|automatic|numeric] [--threads N]
+//                 [--report R.json]
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -18,7 +19,8 @@ namespace {
 
 struct IdentifyCommandOptions {
   IdentifyOptions identify;
-  std::string data_path, out_path, report_path, type = "t3", method = "equation", frame = "plant", loss = "none";
+  std::string data_path, out_path, report_path, type = "t3", method = "equation", frame = "plant", loss = "none",
+              derivatives = "analytic";
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};
   bool full = false;
@@ -35,6 +37,9 @@ void RunIdentify(IdentifyCommandOptions o) {
   if (!StringToRobustLoss(o.loss, &o.identify.loss)) {
     throw InputError("--loss: expected none, huber, cauchy or soft_l1, got '" + o.loss + "'");
   }
+  if (!StringToIdentDerivatives(o.derivatives, &o.identify.derivatives)) {
+    throw InputError("--derivatives: expected analytic, automatic or numeric, got '" + o.derivatives + "'");
+  }
   o.identify.inputs = o.inputs;
   o.identify.mfs = o.mfs;
   std::string why;
@@ -47,6 +52,7 @@ void RunIdentify(IdentifyCommandOptions o) {
   nlohmann::json report = summary.ToJson();
   report["model"] = o.out_path;
   report["options"] = {{"type", o.type}, {"method", o.method}, {"frame", o.frame}, {"loss", o.loss},
+                       {"derivatives", o.derivatives},
                        {"loss_scale", o.identify.loss_scale}, {"threads", o.identify.num_threads},
                        {"max_iterations", o.identify.max_iterations}};
   WriteJsonFileAtomic(report_path, report);
@@ -82,6 +88,10 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--loss", o->loss, "Robust loss: none, huber, cauchy, soft_l1")->capture_default_str();
   cmd->add_option("--loss-scale", o->identify.loss_scale, "Robust loss scale (units of y)")->capture_default_str();
   cmd->add_option("--threads", o->identify.num_threads, "Threads (Ceres and the variable-projection loop)")
+      ->capture_default_str();
+  cmd->add_option("--derivatives", o->derivatives,
+                  "Jacobian: analytic (hand-derived shape gradient), automatic (ceres::Jet) or numeric "
+                  "(forward differences); output error uses Jets for analytic and automatic")
       ->capture_default_str();
   cmd->add_flag("--joint", [o](std::int64_t) { o->identify.variable_projection = false; },
                 "Solve the joint problem over all parameters (default for equation error without a loss: "

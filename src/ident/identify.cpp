@@ -150,7 +150,7 @@ struct ResidualsOnly {
 };
 
 ceres::CostFunction* WithDerivatives(ceres::CostFunction* cost, IdentDerivatives d) {
-  if (d == IdentDerivatives::kAutomatic) return cost;
+  if (d != IdentDerivatives::kNumeric) return cost;
   auto* numeric = new ceres::DynamicNumericDiffCostFunction<ResidualsOnly, ceres::FORWARD>(
       new ResidualsOnly{std::unique_ptr<ceres::CostFunction>(cost)});
   for (int size : cost->parameter_block_sizes()) numeric->AddParameterBlock(size);
@@ -174,11 +174,17 @@ bool StringToIdentMethod(const std::string& name, IdentMethod* method) {
 }
 
 const char* IdentDerivativesToString(IdentDerivatives d) {
-  return d == IdentDerivatives::kAutomatic ? "automatic" : "numeric";
+  switch (d) {
+    case IdentDerivatives::kAnalytic: return "analytic";
+    case IdentDerivatives::kAutomatic: return "automatic";
+    case IdentDerivatives::kNumeric: return "numeric";
+  }
+  return "unknown";
 }
 
 bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d) {
-  if (name == "automatic") *d = IdentDerivatives::kAutomatic;
+  if (name == "analytic") *d = IdentDerivatives::kAnalytic;
+  else if (name == "automatic") *d = IdentDerivatives::kAutomatic;
   else if (name == "numeric") *d = IdentDerivatives::kNumeric;
   else return false;
   return true;
@@ -367,16 +373,20 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
   const bool projected = o.method == IdentMethod::kEquationError && o.loss == RobustLoss::kNone &&
                          o.variable_projection && o.fit_shape;
   s->variable_projection = projected;
+  const ShapeDerivatives shape_derivatives =
+      o.derivatives == IdentDerivatives::kAutomatic ? ShapeDerivatives::kJet : ShapeDerivatives::kAnalytic;
   VariableProjectionCost* projection = nullptr;
   if (projected) {
-    projection = new VariableProjectionCost(&pv, x_train.data(), y_train.data(), num_train, &cons_prior, o.num_threads);
+    projection = new VariableProjectionCost(&pv, x_train.data(), y_train.data(), num_train, &cons_prior, o.num_threads,
+                                            shape_derivatives);
     problem.AddResidualBlock(WithDerivatives(projection, o.derivatives), nullptr, shape.data());
   } else if (o.method == IdentMethod::kEquationError) {
     for (int b = 0; b < num_train; b += o.samples_per_block) {
       const int count = std::min(o.samples_per_block, num_train - b);
       problem.AddResidualBlock(
           WithDerivatives(new EquationErrorCost(&pv, &x_train[static_cast<size_t>(b * n)],
-                                                &y_train[static_cast<size_t>(b)], count, loss.get()),
+                                                &y_train[static_cast<size_t>(b)], count, loss.get(),
+                                                shape_derivatives),
                           o.derivatives),
           nullptr, shape.data(), cons.data());
     }

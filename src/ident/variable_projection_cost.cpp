@@ -1,6 +1,7 @@
 #include "t3tune/ident/variable_projection_cost.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -13,7 +14,7 @@ namespace t3tune {
 // Per chunk of samples: its sparse regressor rows, its part of the normal equations, its scratch.
 struct VariableProjectionCost::Chunk {
   explicit Chunk(const FlsParameterVector& pv)
-      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), gradient(pv) {}
+      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), analytic(pv) {}
   int begin = 0, end = 0;
   std::vector<int> row_start, index;  // sample s's nonzeros: index/value[row_start[s - begin] ...]
   std::vector<double> value;
@@ -22,7 +23,8 @@ struct VariableProjectionCost::Chunk {
   FlsArrays<double> arrays;
   FlsWorkspace<double> ws;
   FlsRegressor<double> regressor;
-  internal::ShapeGradient gradient;
+  std::unique_ptr<internal::ShapeGradient> gradient;  // the Jet path, built on first use
+  FlsShapeGradient analytic;
   internal::ActiveMfs active;
   std::vector<int> ids;
 };
@@ -37,9 +39,10 @@ struct VariableProjectionCost::State {
 };
 
 VariableProjectionCost::VariableProjectionCost(const FlsParameterVector* pv, const double* x, const double* y,
-                                               int count, const LinearPrior* prior, int num_threads)
+                                               int count, const LinearPrior* prior, int num_threads,
+                                               ShapeDerivatives shape_derivatives)
     : pv_(pv), x_(x), y_(y), count_(count), prior_(prior), num_threads_(std::max(1, num_threads)),
-      state_(std::make_unique<State>()) {
+      shape_derivatives_(shape_derivatives), state_(std::make_unique<State>()) {
   const int p = pv->ConsequentSize();
   if (prior != nullptr) {
     for (double o : prior->origin) {
@@ -149,8 +152,14 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
 #pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
   for (int c = 0; c < num_chunks; ++c) {
     Chunk& ch = *st.chunks[static_cast<size_t>(c)];
+    const bool jet = shape_derivatives_ == ShapeDerivatives::kJet;
     if (jac != nullptr) {
-      ch.gradient.SetValues(shape, w);
+      if (jet) {
+        if (!ch.gradient) ch.gradient = std::make_unique<internal::ShapeGradient>(*pv_);
+        ch.gradient->SetValues(shape, w);
+      } else {
+        ch.analytic.SetParameters(shape, w);
+      }
       ch.cross.setZero();
     }
     const FlsParameters<double> pd = ch.arrays.View();
@@ -164,9 +173,13 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
       double* row = jac + static_cast<size_t>(s) * ns;
       std::fill(row, row + ns, 0.0);
       const double* xs = x_ + static_cast<size_t>(s) * n;
-      internal::FindActiveMfs(layout, pd, xs, &ch.active);
-      internal::ShapeIds(*pv_, ch.active.mfs, &ch.ids);
-      ch.gradient.Compute(xs, ch.ids, row);
+      if (jet) {
+        internal::FindActiveMfs(layout, pd, xs, &ch.active);
+        internal::ShapeIds(*pv_, ch.active.mfs, &ch.ids);
+        ch.gradient->Compute(xs, ch.ids, row);
+      } else {
+        ch.analytic.Compute(xs, row, &ch.ids);
+      }
       // Phi^T J_theta, only over this row's nonzero regressor entries and touched shape columns.
       for (int a = first; a < last; ++a) {
         const double v = ch.value[static_cast<size_t>(a)];

@@ -7,8 +7,9 @@
 //
 // Parameter blocks: the shape and consequent blocks of FlsParameterVector. Derivatives:
 // - consequents: exact, the evaluator's regressor (y is linear in wbar and wlow);
-// - shape: ceres::Jet through the parameterisation and EvaluateFls, seeded only on the MFs the sample
-//   touches, kJetStride (16) at a time.
+// - shape: the hand-derived chain rule of FlsShapeGradient (ShapeDerivatives::kAnalytic, the default), or
+//   ceres::Jet through the parameterisation and EvaluateFls, seeded only on the MFs the sample touches, in
+//   one pass of the smallest Jet width (8 to 32) that holds them (kJet). Same numbers, kAnalytic ~5x faster.
 // `loss` (may be null; not owned; must outlive the cost) is applied to each residual separately, so the
 // block's cost is exactly 1/2 sum_i rho(r_i^2) (pass the loss here, not to AddResidualBlock).
 // The data arrays are borrowed. One object must not be evaluated from two threads at once (it keeps
@@ -21,13 +22,15 @@
 #include <ceres/loss_function.h>
 
 #include "t3tune/ident/fls_parameter_vector.hpp"
+#include "t3tune/ident/fls_shape_gradient.hpp"
 
 namespace t3tune {
 
 class EquationErrorCost : public ceres::CostFunction {
  public:
   EquationErrorCost(const FlsParameterVector* pv, const double* x, const double* y, int count,
-                    const ceres::LossFunction* loss);
+                    const ceres::LossFunction* loss,
+                    ShapeDerivatives shape_derivatives = ShapeDerivatives::kAnalytic);
   ~EquationErrorCost() override;
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -38,6 +41,7 @@ class EquationErrorCost : public ceres::CostFunction {
   const double* y_;
   int count_;
   const ceres::LossFunction* loss_;
+  ShapeDerivatives shape_derivatives_;
   std::unique_ptr<Scratch> scratch_;
 };
 

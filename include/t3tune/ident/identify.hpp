@@ -14,7 +14,7 @@
 // Steps: (1) samples and the target y = z3' - z2*u1 (ident_data.hpp); (2) initial guess: evenly spaced
 // centres over each input's training range, widths upper_width_factor / lower_width_factor times the
 // spacing, consequents by regularised linear least squares (y is linear in them); (3) Levenberg-Marquardt
-// (Ceres) over centres, widths and consequents with automatic derivatives through the evaluator:
+// (Ceres) over centres, widths and consequents with exact derivatives (IdentDerivatives):
 //   equation error  r_i = FLS(x_i) - y_i                          (EquationErrorCost)
 //   output error    z3 simulated over short windows vs measured   (OutputErrorCost, one state per window)
 // plus the regularisation of fls_regularisation.hpp; (4) RMSEs on the train and validation blocks against
@@ -43,11 +43,16 @@ enum class RobustLoss { kNone, kHuber, kCauchy, kSoftL1 };
 const char* RobustLossToString(RobustLoss loss);  // "none", "huber", "cauchy", "soft_l1"
 bool StringToRobustLoss(const std::string& name, RobustLoss* loss);
 
-// How the Jacobian is computed: ceres::Jet through the evaluator (seeded on the parameters each sample
-// touches, exact regressor for the consequents), or Ceres' forward differences of the same residuals
-// (DynamicNumericDiffCostFunction) as a cross-check and benchmark baseline.
-enum class IdentDerivatives { kAutomatic, kNumeric };
-const char* IdentDerivativesToString(IdentDerivatives d);  // "automatic", "numeric"
+// How the Jacobian is computed. The consequent columns of equation error are the exact regressor in every
+// mode but kNumeric (y is linear in them). The shape columns of equation error (joint and projected):
+// - kAnalytic: the hand-derived chain rule of FlsShapeGradient (fls_shape_gradient.hpp), the default;
+// - kAutomatic: ceres::Jet through the parameterisation and the evaluator, seeded on the MFs each sample
+//   touches (the same numbers, ~5x more time per Jacobian row);
+// - kNumeric: Ceres' forward differences of the same residuals (DynamicNumericDiffCostFunction), a
+//   cross-check and benchmark baseline.
+// Output error uses Jets (seeded on what a window touches plus its state) for kAnalytic and kAutomatic.
+enum class IdentDerivatives { kAnalytic, kAutomatic, kNumeric };
+const char* IdentDerivativesToString(IdentDerivatives d);  // "analytic", "automatic", "numeric"
 bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d);
 
 struct IdentifyOptions {
@@ -59,7 +64,7 @@ struct IdentifyOptions {
   IdentFrame frame = IdentFrame::kPlant;  // what is fitted (ident_data.hpp); kError needs the equation error
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;           // in units of y (> 0)
-  IdentDerivatives derivatives = IdentDerivatives::kAutomatic;
+  IdentDerivatives derivatives = IdentDerivatives::kAnalytic;
   int num_threads = 1;
   int max_iterations = 100;
   double max_solver_seconds = 600.0;
@@ -88,7 +93,7 @@ struct IdentifySummary {
   ceres::Solver::Summary solver;
   FlsType type = FlsType::kT3;
   IdentMethod method = IdentMethod::kEquationError;
-  IdentDerivatives derivatives = IdentDerivatives::kAutomatic;
+  IdentDerivatives derivatives = IdentDerivatives::kAnalytic;
   bool variable_projection = false;  // whether the fit used it
   std::string source;
   std::vector<std::string> inputs;

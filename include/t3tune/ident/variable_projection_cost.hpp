@@ -9,8 +9,8 @@
 //
 //   J = [J_theta - Phi G ; -A G],   G = (Phi^T Phi + A^T A)^-1 Phi^T J_theta,
 //
-// J_theta = d(Phi w)/d theta at fixed w = w*, by ceres::Jet through the parameterisation and EvaluateFls,
-// seeded only on the MFs each sample touches. The reduced problem is better conditioned than the joint one
+// J_theta = d(Phi w)/d theta at fixed w = w*, by FlsShapeGradient's chain rule (default) or ceres::Jet
+// through the parameterisation and EvaluateFls (ShapeDerivatives::kJet), only on the MFs each sample touches. The reduced problem is better conditioned than the joint one
 // and needs far fewer Levenberg-Marquardt iterations.
 //
 //   VariableProjectionCost cost(&pv, x, y, n, &consequent_prior, threads);
@@ -27,6 +27,7 @@
 #include <ceres/cost_function.h>
 
 #include "t3tune/ident/fls_parameter_vector.hpp"
+#include "t3tune/ident/fls_shape_gradient.hpp"
 #include "t3tune/ident/linear_prior.hpp"
 
 namespace t3tune {
@@ -35,7 +36,8 @@ class VariableProjectionCost : public ceres::CostFunction {
  public:
   // The data and the prior are borrowed. The prior must be on the consequent block with origin 0 or not.
   VariableProjectionCost(const FlsParameterVector* pv, const double* x, const double* y, int count,
-                         const LinearPrior* consequent_prior, int num_threads);
+                         const LinearPrior* consequent_prior, int num_threads,
+                         ShapeDerivatives shape_derivatives = ShapeDerivatives::kAnalytic);
   ~VariableProjectionCost() override;
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   // w*(theta); false when the inner system is not positive definite.
@@ -51,6 +53,7 @@ class VariableProjectionCost : public ceres::CostFunction {
   int count_;
   const LinearPrior* prior_;
   int num_threads_;
+  ShapeDerivatives shape_derivatives_;
   struct State;
   std::unique_ptr<State> state_;
 };
