@@ -208,6 +208,26 @@ void ForEachRulePrefix(int i, int n, int nq_dynamic, const int* rule_stride, con
   }
 }
 
+// ForEachRulePrefix from the top, with the one- and two-input cases written out so that they inline (the
+// recursion does not) and the caller's accumulators stay in registers.
+template <typename T, int kLevels, typename Visit>
+inline void VisitRulePrefixes(int n, int nq_dynamic, const int* rule_stride, const ActiveSide<T>& side,
+                              const T* seed, T* buffer, Visit& visit) {
+  if (n == 1) {
+    visit(0, seed);
+  } else if (n == 2 && kLevels > 0) {
+    T prefix[kLevels > 0 ? kLevels : 1];
+    const int begin = side.first[0];
+    const int end = begin + side.count[0];
+    for (int s = begin; s < end; ++s) {
+      for (int q = 0; q < kLevels; ++q) prefix[q] = seed[q] * side.value[static_cast<size_t>(s * kLevels + q)];
+      visit(side.index[static_cast<size_t>(s)] * rule_stride[0], static_cast<const T*>(prefix));
+    }
+  } else {
+    ForEachRulePrefix<T, kLevels>(0, n, nq_dynamic, rule_stride, side, seed, 0, buffer, visit);
+  }
+}
+
 // The evaluator. kLevels > 0 fixes the lanes per slot (LevelLanes of the distinct levels) at compile time: the
 // per-level loops unroll and the accumulators stay in registers. kLevels == 0 reads it from the workspace.
 // Math is the log/exp batch policy of UnitPowers.
@@ -317,8 +337,16 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
     if (layout.upper_powers.IsIdentity()) upper_rows[0] = up_dist;  // levels {1}: d itself
     if (layout.lower_powers.IsIdentity()) lower_rows[0] = lo_dist;
   }
-  auto memberships = [&](ActiveSide<T>& side, const T* const* rows) {
+  auto memberships = [&](ActiveSide<T>& side, const T* const* rows_in) {
     T* value = side.value.data();
+    // A private copy of the row pointers: the originals' address went to UnitPowers, so every store to
+    // value would otherwise force all of them to be reloaded.
+    const T* rows_local[kLocal];
+    const T* const* rows = rows_in;
+    if constexpr (kLevels > 0) {
+      for (int q = 0; q < kLevels; ++q) rows_local[q] = rows_in[q];
+      rows = rows_local;
+    }
     for (int i = 0; i < n; ++i) {
       T sum_local[kLocal];
       T* sum = kLevels > 0 ? sum_local : &side.sum[static_cast<size_t>(i * nq)];
@@ -326,9 +354,19 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       const int begin = side.first[static_cast<size_t>(i)];
       const int end = begin + side.count[static_cast<size_t>(i)];
       for (int s = begin; s < end; ++s) {
-        for (int q = 0; q < nq; ++q) {
-          value[s * nq + q] = T(1.0) - rows[q][s];
-          sum[q] += value[s * nq + q];
+        if constexpr (kLevels > 0) {
+          // Through a local: a store to value may alias the rows, which would force a reload per lane.
+          T v[kLocal];
+          for (int q = 0; q < kLevels; ++q) v[q] = T(1.0) - rows[q][s];
+          for (int q = 0; q < kLevels; ++q) {
+            value[s * kLevels + q] = v[q];
+            sum[q] += v[q];
+          }
+        } else {
+          for (int q = 0; q < nq; ++q) {
+            value[s * nq + q] = T(1.0) - rows[q][s];
+            sum[q] += value[s * nq + q];
+          }
         }
       }
       if (kLevels > 0) {
@@ -354,6 +392,28 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
     const int last_count = side.count[static_cast<size_t>(n - 1)];
     const int* last_index = side.index.data() + first_last;
     const T* last_value = side.value.data() + first_last * nq;
+    if constexpr (kLevels > 0) {
+      if (n == 2) {
+        // Two inputs written out, accumulators in locals whose address never escapes: they stay in
+        // registers and the lane loops vectorise (through the generic walk they were reloaded per lane).
+        T acc[kLocal] = {};
+        const int begin = side.first[0];
+        const int end = begin + side.count[0];
+        const T* value = side.value.data();
+        for (int s0 = begin; s0 < end; ++s0) {
+          T tl[kLocal] = {};
+          const int base = side.index[static_cast<size_t>(s0)] * rule_stride[0];
+          for (int s = 0; s < last_count; ++s) {
+            const T w = rules[base + last_index[s]];
+            const T* v = last_value + s * kLevels;
+            for (int q = 0; q < kLevels; ++q) tl[q] += v[q] * w;
+          }
+          for (int q = 0; q < kLevels; ++q) acc[q] += value[s0 * kLevels + q] * tl[q];
+        }
+        for (int q = 0; q < kLevels; ++q) side.numerator[static_cast<size_t>(q)] = acc[q];
+        return;
+      }
+    }
     auto visit = [&](int base, const T* prefix) {
       for (int q = 0; q < nq; ++q) t[q] = T(0.0);
       for (int s = 0; s < last_count; ++s) {
@@ -363,7 +423,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       }
       for (int q = 0; q < nq; ++q) num[q] += prefix[q] * t[q];
     };
-    ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, ones, 0, ws->prefix_.data(), visit);
+    VisitRulePrefixes<T, kLevels>(n, nq, rule_stride, side, ones, ws->prefix_.data(), visit);
     for (int q = 0; q < nq; ++q) side.numerator[static_cast<size_t>(q)] = num[q];
   };
   accumulate(up, p.upper_rules);
@@ -414,7 +474,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
           out[base + last_index[s]] = xi;
         }
       };
-      ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, gain, 0, ws->prefix_.data(), visit);
+      VisitRulePrefixes<T, kLevels>(n, nq, rule_stride, side, gain, ws->prefix_.data(), visit);
     };
     spread(up, regressor->upper.data());
     if (tied) {
