@@ -45,6 +45,17 @@ UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
     }
   }
   for (double p : exponents) output_row_.push_back(row[static_cast<size_t>(Find(p))]);
+  for (const Op& op : ops_) flat_ops_.push_back({op.kind, FlatRow(op.dest), FlatRow(op.a), FlatRow(op.b)});
+  for (const Row& r : output_row_) flat_output_.push_back(FlatRow(r));
+}
+
+int UnitPowerPlan::FlatRow(const Row& r) const {
+  switch (r.block) {
+    case Row::Block::kDistance: return 0;
+    case Row::Block::kExp: return 2 + r.index;
+    case Row::Block::kOther: break;
+  }
+  return 2 + num_exp_ + r.index;
 }
 
 int UnitPowerPlan::Find(double p) const {

@@ -93,7 +93,7 @@ struct ActiveSide {
     count.assign(static_cast<size_t>(n), 0);
     index.assign(static_cast<size_t>(num_mfs), 0);
     distance.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(0.0));  // UnitPowers reads whole chunks
-    value.assign(static_cast<size_t>(num_mfs * nq), T(0.0));
+    value.assign(static_cast<size_t>(PaddedCount(num_mfs) * nq), T(0.0));  // whole chunks (TransposeChunk)
     sum.assign(static_cast<size_t>(n * nq), T(0.0));
     numerator.assign(static_cast<size_t>(nq), T(0.0));
   }
@@ -178,6 +178,34 @@ class FlsWorkspace {
 };
 
 namespace fls_internal {
+
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+#define T3TUNE_HAVE_SHUFFLEVECTOR 1
+// value[s * 8 + q] = 1 - rows[q][s] for the 8 slots s of one chunk and 8 lanes q: an 8 x 8 transpose by
+// four 4 x 4 register transposes (8 shuffles each). The compiler's own vectorisation of the scalar loop
+// needed about 6x the instructions. rows[q] must hold 8 readable values.
+inline void TransposeChunk(const double* const* rows, double* value) {
+  typedef double V4 __attribute__((vector_size(32), aligned(8)));
+  const V4 one = {1.0, 1.0, 1.0, 1.0};
+  for (int qb = 0; qb < 8; qb += 4) {
+    for (int sb = 0; sb < 8; sb += 4) {
+      V4 a, b, c, d;  // (no helper returning a V4: that changes the ABI where AVX is off)
+      __builtin_memcpy(&a, rows[qb] + sb, sizeof a);
+      __builtin_memcpy(&b, rows[qb + 1] + sb, sizeof b);
+      __builtin_memcpy(&c, rows[qb + 2] + sb, sizeof c);
+      __builtin_memcpy(&d, rows[qb + 3] + sb, sizeof d);
+      const V4 t0 = __builtin_shufflevector(a, b, 0, 4, 2, 6), t1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+      const V4 t2 = __builtin_shufflevector(c, d, 0, 4, 2, 6), t3 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+      const V4 col[4] = {__builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t1, t3, 0, 1, 4, 5),
+                         __builtin_shufflevector(t0, t2, 2, 3, 6, 7), __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
+      for (int k = 0; k < 4; ++k) {
+        const V4 m = one - col[k];
+        __builtin_memcpy(value + (sb + k) * 8 + qb, &m, sizeof m);
+      }
+    }
+  }
+}
+#endif
 
 // For every combination of active slots of inputs i..n-2 (last input fastest), with
 // prefix'[q] = prefix[q] * prod value_k[slot_k][q], calls visit(base + sum index_k * stride_k, prefix') (the
@@ -347,6 +375,26 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       for (int q = 0; q < kLevels; ++q) rows_local[q] = rows_in[q];
       rows = rows_local;
     }
+#ifdef T3TUNE_HAVE_SHUFFLEVECTOR
+    if constexpr (kLevels == 8 && std::is_same<T, double>::value) {
+      // Whole chunks (rows and value are padded to them), then the per-input sums from the lanes.
+      for (int c = 0; c < side.total; c += kUnitPowerChunk) {
+        const double* chunk_rows[8];
+        for (int q = 0; q < 8; ++q) chunk_rows[q] = rows[q] + c;
+        TransposeChunk(chunk_rows, value + c * 8);
+      }
+      for (int i = 0; i < n; ++i) {
+        T sum[8] = {};
+        const int begin = side.first[static_cast<size_t>(i)];
+        const int end = begin + side.count[static_cast<size_t>(i)];
+        for (int s = begin; s < end; ++s) {
+          for (int q = 0; q < 8; ++q) sum[q] += value[s * 8 + q];
+        }
+        for (int q = 0; q < 8; ++q) side.sum[static_cast<size_t>(i * 8 + q)] = sum[q];
+      }
+      return;
+    }
+#endif
     for (int i = 0; i < n; ++i) {
       T sum_local[kLocal];
       T* sum = kLevels > 0 ? sum_local : &side.sum[static_cast<size_t>(i * nq)];

@@ -16,7 +16,7 @@
 // With the default T3 levels that is one log, two exps and a few products per distance and footprint side,
 // instead of six pow() calls. Every route agrees with pow() to 1e-14 relative or 1e-16 absolute (exp(p log d)
 // loses relative accuracy as |p log d| grows, only for powers far below what 1 - d^p resolves).
-// The logs of a call run as one batch, then all its exps as one (vectorised in the double evaluator).
+// Per job, its logs run as one batch, then all its exps as one (vectorised in the double evaluator).
 // d == 0 (an input exactly at a centre) gives 0 with zero derivative, as SPEC section 2 asks, so a Jet never
 // meets log(0) or 0 * inf.
 #pragma once
@@ -56,6 +56,14 @@ class UnitPowerPlan {
   }
   const std::vector<Op>& ops() const { return ops_; }                 // exp ops first, then dependency order
   const std::vector<Row>& output_row() const { return output_row_; }  // the row holding d^p_q
+  // The same rows numbered within one job's scratch: 0 = d (zeros replaced by 1), 1 = log d, 2 .. 1 + NumExp
+  // the exp rows, then the other ops' rows. FlatOp k is ops()[k] in those numbers.
+  struct FlatOp {
+    Op::Kind kind;
+    int dest, a, b;
+  };
+  const std::vector<FlatOp>& flat_ops() const { return flat_ops_; }
+  const std::vector<int>& flat_output() const { return flat_output_; }
 
  private:
   struct Node {  // an exponent being planned; operands are node indices, node 0 is d itself
@@ -68,8 +76,11 @@ class UnitPowerPlan {
   int Add(Node node);
 
   std::vector<Node> nodes_;
+  int FlatRow(const Row& r) const;
   std::vector<Op> ops_;
   std::vector<Row> output_row_;
+  std::vector<FlatOp> flat_ops_;
+  std::vector<int> flat_output_;
   int num_exp_ = 0;
   bool use_log_ = false;
 };
@@ -122,84 +133,60 @@ struct UnitPowerJob {
   const T** out = nullptr;  // plan->NumOutputs() pointers, into the scratch
 };
 
-// Runs several jobs with one log batch and one exp batch for all of them: a batch of 8 values is bound by
-// the latency of the polynomial, so two sides share the wait. scratch: the sum over the jobs of
-// UnitPowerScratchSize(plan, count). Op-major: each op runs over a whole padded row, so the plan is read once
-// per call, not per distance. Math supplies the batches (StdBatchMath, or the double evaluator's kernels).
+// Runs the jobs one after the other (their batches are independent, so the CPU overlaps them). scratch: the
+// sum over the jobs of UnitPowerScratchSize(plan, count); job j's rows are consecutive, numbered as in
+// UnitPowerPlan::flat_ops. Op-major: each op runs over a whole padded row, so the plan is read once per
+// call, not per distance. Math supplies the batches (StdBatchMath, or the double evaluator's kernels).
 template <typename T, typename Math = StdBatchMath>
 void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
   using std::sqrt;
   using Kind = UnitPowerPlan::Op::Kind;
-  int total = 0, exp_total = 0;
-  for (int j = 0; j < num_jobs; ++j) {
-    total += PaddedCount(jobs[j].count);
-    exp_total += jobs[j].plan->NumExp() * PaddedCount(jobs[j].count);
-  }
-  // scratch: d of every job (zeros replaced by 1) | log d of every job | exp rows of every job | other rows.
-  T* const safe = scratch;
-  T* const logs = safe + total;
-  T* const exps = logs + total;
-  T* const others = exps + exp_total;
-  {
-    // Zeros become 1 so that log and sqrt stay finite (Jets too); the results are fixed up at the end. The
-    // padding past count reads whatever finite values d holds there (see UnitPowerJob).
-    T* safe_j = safe;
-    for (int j = 0; j < num_jobs; ++j) {
-      const T* d = jobs[j].d;
-      FillChunks(safe_j, PaddedCount(jobs[j].count), [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
-      safe_j += PaddedCount(jobs[j].count);
-    }
-  }
-  if (exp_total > 0) {
-    Math::Log(safe, total, logs);
-    const T* logs_j = logs;
-    T* exps_j = exps;
-    for (int j = 0; j < num_jobs; ++j) {
-      const int stride = PaddedCount(jobs[j].count);
-      const UnitPowerPlan::Op* ops = jobs[j].plan->ops().data();
-      for (int k = 0; k < jobs[j].plan->NumExp(); ++k) {
-        const double p = ops[k].exponent;
-        FillChunks(exps_j + k * stride, stride, [&](int m) { return T(p * logs_j[m]); });
-      }
-      logs_j += stride;
-      exps_j += jobs[j].plan->NumExp() * stride;
-    }
-    Math::Exp(exps, exp_total, exps);
-  }
-  T* safe_j = safe;
-  T* exps_j = exps;
-  T* others_j = others;
+  T* base = scratch;
   for (int j = 0; j < num_jobs; ++j) {
     const UnitPowerPlan& plan = *jobs[j].plan;
     const int count = jobs[j].count;
     const int stride = PaddedCount(count);
-    T* const block[3] = {safe_j, exps_j, others_j};  // indexed by Row::Block
-    auto row = [&](const UnitPowerPlan::Row& r) { return block[static_cast<int>(r.block)] + r.index * stride; };
+    const T* d = jobs[j].d;
+    // Zeros become 1 so that log and sqrt stay finite (Jets too); the results are fixed up at the end. The
+    // padding past count reads whatever finite values d holds there (see UnitPowerJob).
+    bool any_zero = false;
+    for (int m = 0; m < count; ++m) any_zero = any_zero || d[m] == T(0.0);
+    T* const safe = base;
+    FillChunks(safe, stride, [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
+    const int num_exp = plan.NumExp();
     const UnitPowerPlan::Op* ops = plan.ops().data();
-    const int num_ops = static_cast<int>(plan.ops().size());
-    for (int k = plan.NumExp(); k < num_ops; ++k) {
-      const UnitPowerPlan::Op& op = ops[k];
-      T* r = row(op.dest);
-      const T* ra = row(op.a);
-      if (op.kind == Kind::kSqrt) {
+    if (num_exp > 0) {
+      T* const logs = base + stride;
+      Math::Log(safe, stride, logs);
+      for (int k = 0; k < num_exp; ++k) {
+        const double p = ops[k].exponent;
+        FillChunks(base + (2 + k) * stride, stride, [&](int m) { return T(p * logs[m]); });
+      }
+      Math::Exp(base + 2 * stride, num_exp * stride, base + 2 * stride);
+    }
+    const UnitPowerPlan::FlatOp* flat = plan.flat_ops().data();
+    const int num_ops = static_cast<int>(plan.flat_ops().size());
+    for (int k = num_exp; k < num_ops; ++k) {
+      T* r = base + flat[k].dest * stride;
+      const T* ra = base + flat[k].a * stride;
+      if (flat[k].kind == Kind::kSqrt) {
         FillChunks(r, stride, [&](int m) { return T(sqrt(ra[m])); });
       } else {
-        const T* rb = row(op.b);
+        const T* rb = base + flat[k].b * stride;
         FillChunks(r, stride, [&](int m) { return T(ra[m] * rb[m]); });
       }
     }
-    const UnitPowerPlan::Row* rows = plan.output_row().data();
+    const int* out_row = plan.flat_output().data();
     const int nq = plan.NumOutputs();
-    for (int q = 0; q < nq; ++q) jobs[j].out[q] = row(rows[q]);
-    const T* d = jobs[j].d;
-    for (int m = 0; m < count; ++m) {
-      if (d[m] == T(0.0)) {
-        for (int q = 0; q < nq; ++q) row(rows[q])[m] = T(0.0);
+    for (int q = 0; q < nq; ++q) jobs[j].out[q] = base + out_row[q] * stride;
+    if (any_zero) {
+      for (int m = 0; m < count; ++m) {
+        if (d[m] == T(0.0)) {
+          for (int q = 0; q < nq; ++q) base[out_row[q] * stride + m] = T(0.0);
+        }
       }
     }
-    safe_j += stride;
-    exps_j += plan.NumExp() * stride;
-    others_j += plan.NumOther() * stride;
+    base += plan.NumRows() * stride;
   }
 }
 
