@@ -29,14 +29,12 @@ UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
   std::vector<double> sorted = exponents;
   std::sort(sorted.begin(), sorted.end());
   for (double p : sorted) Build(p);
-  // Rows: node 0 is d itself, exp nodes fill the exp block (one Exp batch), the others the other block in
-  // build order, which is dependency order.
-  std::vector<Row> row(nodes_.size());
-  int num_other = 0;
-  for (size_t k = 1; k < nodes_.size(); ++k) {
-    const bool is_exp = nodes_[k].kind == Op::Kind::kExp;
-    row[k] = {is_exp ? Row::Block::kExp : Row::Block::kOther, is_exp ? num_exp_++ : num_other++};
-  }
+  // Rows (see Op): node 0 is d itself (row 0), exp nodes take rows 2 .. 1 + NumExp (one Exp batch), the
+  // others follow in build order, which is dependency order.
+  for (size_t k = 1; k < nodes_.size(); ++k) num_exp_ += nodes_[k].kind == Op::Kind::kExp;
+  std::vector<int> row(nodes_.size(), 0);
+  int next_exp = 2, next_other = 2 + num_exp_;
+  for (size_t k = 1; k < nodes_.size(); ++k) row[k] = nodes_[k].kind == Op::Kind::kExp ? next_exp++ : next_other++;
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t k = 1; k < nodes_.size(); ++k) {
       const Node& n = nodes_[k];
@@ -45,17 +43,6 @@ UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
     }
   }
   for (double p : exponents) output_row_.push_back(row[static_cast<size_t>(Find(p))]);
-  for (const Op& op : ops_) flat_ops_.push_back({op.kind, FlatRow(op.dest), FlatRow(op.a), FlatRow(op.b)});
-  for (const Row& r : output_row_) flat_output_.push_back(FlatRow(r));
-}
-
-int UnitPowerPlan::FlatRow(const Row& r) const {
-  switch (r.block) {
-    case Row::Block::kDistance: return 0;
-    case Row::Block::kExp: return 2 + r.index;
-    case Row::Block::kOther: break;
-  }
-  return 2 + num_exp_ + r.index;
 }
 
 int UnitPowerPlan::Find(double p) const {

@@ -236,26 +236,6 @@ void ForEachRulePrefix(int i, int n, int nq_dynamic, const int* rule_stride, con
   }
 }
 
-// ForEachRulePrefix from the top, with the one- and two-input cases written out so that they inline (the
-// recursion does not) and the caller's accumulators stay in registers.
-template <typename T, int kLevels, typename Visit>
-inline void VisitRulePrefixes(int n, int nq_dynamic, const int* rule_stride, const ActiveSide<T>& side,
-                              const T* seed, T* buffer, Visit& visit) {
-  if (n == 1) {
-    visit(0, seed);
-  } else if (n == 2 && kLevels > 0) {
-    T prefix[kLevels > 0 ? kLevels : 1];
-    const int begin = side.first[0];
-    const int end = begin + side.count[0];
-    for (int s = begin; s < end; ++s) {
-      for (int q = 0; q < kLevels; ++q) prefix[q] = seed[q] * side.value[static_cast<size_t>(s * kLevels + q)];
-      visit(side.index[static_cast<size_t>(s)] * rule_stride[0], static_cast<const T*>(prefix));
-    }
-  } else {
-    ForEachRulePrefix<T, kLevels>(0, n, nq_dynamic, rule_stride, side, seed, 0, buffer, visit);
-  }
-}
-
 // The evaluator. kLevels > 0 fixes the lanes per slot (LevelLanes of the distinct levels) at compile time: the
 // per-level loops unroll and the accumulators stay in registers. kLevels == 0 reads it from the workspace.
 // Math is the log/exp batch policy of UnitPowers.
@@ -471,7 +451,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       }
       for (int q = 0; q < nq; ++q) num[q] += prefix[q] * t[q];
     };
-    VisitRulePrefixes<T, kLevels>(n, nq, rule_stride, side, ones, ws->prefix_.data(), visit);
+    ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, ones, 0, ws->prefix_.data(), visit);
     for (int q = 0; q < nq; ++q) side.numerator[static_cast<size_t>(q)] = num[q];
   };
   accumulate(up, p.upper_rules);
@@ -522,7 +502,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
           out[base + last_index[s]] = xi;
         }
       };
-      VisitRulePrefixes<T, kLevels>(n, nq, rule_stride, side, gain, ws->prefix_.data(), visit);
+      ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, gain, 0, ws->prefix_.data(), visit);
     };
     spread(up, regressor->upper.data());
     if (tied) {

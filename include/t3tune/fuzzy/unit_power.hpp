@@ -28,18 +28,13 @@ namespace t3tune {
 
 class UnitPowerPlan {
  public:
-  // A row of UnitPowers' scratch: d itself (zeros replaced by 1), an exp result, or another op's result.
-  // UnitPowers keeps the exp rows of all its jobs together so that one Exp batch covers them.
-  struct Row {
-    enum class Block { kDistance, kExp, kOther };
-    Block block = Block::kDistance;
-    int index = 0;  // row within the block
-  };
+  // Ops read and write rows of one job's scratch: row 0 = d (zeros replaced by 1), row 1 = log d, rows
+  // 2 .. 1 + NumExp() the exp results (one Exp batch), then one row per other op in dependency order.
   struct Op {
     enum class Kind { kExp, kSqrt, kProduct };
     Kind kind = Kind::kExp;
-    Row dest, a, b;         // result; operands (kSqrt uses a, kProduct a * b)
-    double exponent = 1.0;  // the power of d this op produces
+    int dest = 0, a = 0, b = 0;  // rows: result; operands (kSqrt uses a, kProduct a * b)
+    double exponent = 1.0;       // the power of d this op produces
   };
 
   UnitPowerPlan() = default;
@@ -47,23 +42,12 @@ class UnitPowerPlan {
 
   int NumOutputs() const { return static_cast<int>(output_row_.size()); }
   int NumExp() const { return num_exp_; }
-  int NumOther() const { return static_cast<int>(ops_.size()) - num_exp_; }
   // Rows of scratch per distance: d, log d, one per op.
   int NumRows() const { return static_cast<int>(ops_.size()) + 2; }
   // The single exponent 1 (levels {1}: T1, T2): d itself, no work.
-  bool IsIdentity() const {
-    return ops_.empty() && output_row_.size() == 1 && output_row_[0].block == Row::Block::kDistance;
-  }
+  bool IsIdentity() const { return ops_.empty() && output_row_.size() == 1 && output_row_[0] == 0; }
   const std::vector<Op>& ops() const { return ops_; }                 // exp ops first, then dependency order
-  const std::vector<Row>& output_row() const { return output_row_; }  // the row holding d^p_q
-  // The same rows numbered within one job's scratch: 0 = d (zeros replaced by 1), 1 = log d, 2 .. 1 + NumExp
-  // the exp rows, then the other ops' rows. FlatOp k is ops()[k] in those numbers.
-  struct FlatOp {
-    Op::Kind kind;
-    int dest, a, b;
-  };
-  const std::vector<FlatOp>& flat_ops() const { return flat_ops_; }
-  const std::vector<int>& flat_output() const { return flat_output_; }
+  const std::vector<int>& output_row() const { return output_row_; }  // the row holding d^p_q
 
  private:
   struct Node {  // an exponent being planned; operands are node indices, node 0 is d itself
@@ -76,11 +60,8 @@ class UnitPowerPlan {
   int Add(Node node);
 
   std::vector<Node> nodes_;
-  int FlatRow(const Row& r) const;
   std::vector<Op> ops_;
-  std::vector<Row> output_row_;
-  std::vector<FlatOp> flat_ops_;
-  std::vector<int> flat_output_;
+  std::vector<int> output_row_;
   int num_exp_ = 0;
   bool use_log_ = false;
 };
@@ -135,7 +116,7 @@ struct UnitPowerJob {
 
 // Runs the jobs one after the other (their batches are independent, so the CPU overlaps them). scratch: the
 // sum over the jobs of UnitPowerScratchSize(plan, count); job j's rows are consecutive, numbered as in
-// UnitPowerPlan::flat_ops. Op-major: each op runs over a whole padded row, so the plan is read once per
+// UnitPowerPlan::Op. Op-major: each op runs over a whole padded row, so the plan is read once per
 // call, not per distance. Math supplies the batches (StdBatchMath, or the double evaluator's kernels).
 template <typename T, typename Math = StdBatchMath>
 void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
@@ -164,19 +145,18 @@ void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
       }
       Math::Exp(base + 2 * stride, num_exp * stride, base + 2 * stride);
     }
-    const UnitPowerPlan::FlatOp* flat = plan.flat_ops().data();
-    const int num_ops = static_cast<int>(plan.flat_ops().size());
+    const int num_ops = static_cast<int>(plan.ops().size());
     for (int k = num_exp; k < num_ops; ++k) {
-      T* r = base + flat[k].dest * stride;
-      const T* ra = base + flat[k].a * stride;
-      if (flat[k].kind == Kind::kSqrt) {
+      T* r = base + ops[k].dest * stride;
+      const T* ra = base + ops[k].a * stride;
+      if (ops[k].kind == Kind::kSqrt) {
         FillChunks(r, stride, [&](int m) { return T(sqrt(ra[m])); });
       } else {
-        const T* rb = base + flat[k].b * stride;
+        const T* rb = base + ops[k].b * stride;
         FillChunks(r, stride, [&](int m) { return T(ra[m] * rb[m]); });
       }
     }
-    const int* out_row = plan.flat_output().data();
+    const int* out_row = plan.output_row().data();
     const int nq = plan.NumOutputs();
     for (int q = 0; q < nq; ++q) jobs[j].out[q] = base + out_row[q] * stride;
     if (any_zero) {
