@@ -4,26 +4,23 @@
 #include <memory>
 
 #include "fls_jet_parameters.hpp"
-#include "t3tune/ident/fls_shape_gradient.hpp"
+#include "shape_jacobian_rows.hpp"
 
 namespace t3tune {
 
 struct EquationErrorCost::Scratch {
-  explicit Scratch(const FlsParameterVector& pv)
-      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), analytic(pv) {}
+  Scratch(const FlsParameterVector& pv, ShapeDerivatives method)
+      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), shape_rows(pv, method) {}
   FlsArrays<double> arrays;
   FlsWorkspace<double> ws;
   FlsRegressor<double> regressor;
-  std::unique_ptr<internal::ShapeGradient> gradient;  // the Jet path, built on first use
-  FlsShapeGradient analytic;
-  internal::ActiveMfs active;
-  std::vector<int> ids;
+  internal::ShapeJacobianRows shape_rows;
 };
 
 EquationErrorCost::EquationErrorCost(const FlsParameterVector* pv, const double* x, const double* y, int count,
                                      const ceres::LossFunction* loss, ShapeDerivatives shape_derivatives)
-    : pv_(pv), x_(x), y_(y), count_(count), loss_(loss), shape_derivatives_(shape_derivatives),
-      scratch_(std::make_unique<Scratch>(*pv)) {
+    : pv_(pv), x_(x), y_(y), count_(count), loss_(loss),
+      scratch_(std::make_unique<Scratch>(*pv, shape_derivatives)) {
   set_num_residuals(count);
   mutable_parameter_block_sizes()->push_back(pv->ShapeSize());
   mutable_parameter_block_sizes()->push_back(pv->ConsequentSize());
@@ -42,12 +39,7 @@ bool EquationErrorCost::Evaluate(double const* const* parameters, double* residu
   double* jac_cons = jacobians != nullptr ? jacobians[1] : nullptr;
   if (jac_shape != nullptr) {
     std::fill(jac_shape, jac_shape + static_cast<size_t>(count_) * ns, 0.0);
-    if (shape_derivatives_ == ShapeDerivatives::kJet) {
-      if (!s.gradient) s.gradient = std::make_unique<internal::ShapeGradient>(*pv_);
-      s.gradient->SetValues(parameters[0], parameters[1]);
-    } else {
-      s.analytic.SetParameters(parameters[0], parameters[1]);
-    }
+    s.shape_rows.SetParameters(parameters[0], parameters[1]);
   }
   for (int i = 0; i < count_; ++i) {
     const double* xi = x_ + static_cast<size_t>(i) * n;
@@ -67,15 +59,9 @@ bool EquationErrorCost::Evaluate(double const* const* parameters, double* residu
     }
     if (jac_shape == nullptr) continue;
     double* row = jac_shape + static_cast<size_t>(i) * ns;
-    if (shape_derivatives_ == ShapeDerivatives::kJet) {
-      internal::FindActiveMfs(layout, p, xi, &s.active);
-      internal::ShapeIds(*pv_, s.active.mfs, &s.ids);
-      s.gradient->Compute(xi, s.ids, row);
-    } else {
-      s.analytic.Compute(xi, row, &s.ids);
-    }
+    const std::vector<int>& ids = s.shape_rows.Compute(p, xi, row);
     if (factor != 1.0) {
-      for (int id : s.ids) row[id] *= factor;
+      for (int id : ids) row[id] *= factor;
     }
   }
   return true;

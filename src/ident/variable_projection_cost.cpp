@@ -8,13 +8,14 @@
 #include <Eigen/Dense>
 
 #include "fls_jet_parameters.hpp"
+#include "shape_jacobian_rows.hpp"
 
 namespace t3tune {
 
 // Per chunk of samples: its sparse regressor rows, its part of the normal equations, its scratch.
 struct VariableProjectionCost::Chunk {
-  explicit Chunk(const FlsParameterVector& pv)
-      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), analytic(pv) {}
+  Chunk(const FlsParameterVector& pv, ShapeDerivatives method)
+      : arrays(pv), ws(pv.layout()), regressor(pv.layout()), shape_rows(pv, method) {}
   int begin = 0, end = 0;
   std::vector<int> row_start, index;  // sample s's nonzeros: index/value[row_start[s - begin] ...]
   std::vector<double> value;
@@ -23,10 +24,7 @@ struct VariableProjectionCost::Chunk {
   FlsArrays<double> arrays;
   FlsWorkspace<double> ws;
   FlsRegressor<double> regressor;
-  std::unique_ptr<internal::ShapeGradient> gradient;  // the Jet path, built on first use
-  FlsShapeGradient analytic;
-  internal::ActiveMfs active;
-  std::vector<int> ids;
+  internal::ShapeJacobianRows shape_rows;
 };
 
 struct VariableProjectionCost::State {
@@ -42,7 +40,7 @@ VariableProjectionCost::VariableProjectionCost(const FlsParameterVector* pv, con
                                                int count, const LinearPrior* prior, int num_threads,
                                                ShapeDerivatives shape_derivatives)
     : pv_(pv), x_(x), y_(y), count_(count), prior_(prior), num_threads_(std::max(1, num_threads)),
-      shape_derivatives_(shape_derivatives), state_(std::make_unique<State>()) {
+      state_(std::make_unique<State>()) {
   const int p = pv->ConsequentSize();
   if (prior != nullptr) {
     for (double o : prior->origin) {
@@ -55,7 +53,7 @@ VariableProjectionCost::VariableProjectionCost(const FlsParameterVector* pv, con
   const long budget = 20000000L / std::max<long>(1, static_cast<long>(p) * p);
   const int num_chunks = static_cast<int>(std::clamp<long>(budget, 1, 16));
   for (int c = 0; c < num_chunks; ++c) {
-    auto chunk = std::make_unique<Chunk>(*pv);
+    auto chunk = std::make_unique<Chunk>(*pv, shape_derivatives);
     chunk->begin = static_cast<int>(static_cast<long>(count) * c / num_chunks);
     chunk->end = static_cast<int>(static_cast<long>(count) * (c + 1) / num_chunks);
     chunk->normal.resize(p, p);
@@ -152,14 +150,8 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
 #pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
   for (int c = 0; c < num_chunks; ++c) {
     Chunk& ch = *st.chunks[static_cast<size_t>(c)];
-    const bool jet = shape_derivatives_ == ShapeDerivatives::kJet;
     if (jac != nullptr) {
-      if (jet) {
-        if (!ch.gradient) ch.gradient = std::make_unique<internal::ShapeGradient>(*pv_);
-        ch.gradient->SetValues(shape, w);
-      } else {
-        ch.analytic.SetParameters(shape, w);
-      }
+      ch.shape_rows.SetParameters(shape, w);
       ch.cross.setZero();
     }
     const FlsParameters<double> pd = ch.arrays.View();
@@ -173,18 +165,12 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
       double* row = jac + static_cast<size_t>(s) * ns;
       std::fill(row, row + ns, 0.0);
       const double* xs = x_ + static_cast<size_t>(s) * n;
-      if (jet) {
-        internal::FindActiveMfs(layout, pd, xs, &ch.active);
-        internal::ShapeIds(*pv_, ch.active.mfs, &ch.ids);
-        ch.gradient->Compute(xs, ch.ids, row);
-      } else {
-        ch.analytic.Compute(xs, row, &ch.ids);
-      }
+      const std::vector<int>& ids = ch.shape_rows.Compute(pd, xs, row);
       // Phi^T J_theta, only over this row's nonzero regressor entries and touched shape columns.
       for (int a = first; a < last; ++a) {
         const double v = ch.value[static_cast<size_t>(a)];
         const int ia = ch.index[static_cast<size_t>(a)];
-        for (int id : ch.ids) ch.cross(ia, id) += v * row[id];
+        for (int id : ids) ch.cross(ia, id) += v * row[id];
       }
     }
   }

@@ -41,7 +41,6 @@ class EquationErrorCost : public ceres::CostFunction {
   const double* y_;
   int count_;
   const ceres::LossFunction* loss_;
-  ShapeDerivatives shape_derivatives_;
   std::unique_ptr<Scratch> scratch_;
 };
 

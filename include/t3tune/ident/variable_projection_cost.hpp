@@ -53,7 +53,6 @@ class VariableProjectionCost : public ceres::CostFunction {
   int count_;
   const LinearPrior* prior_;
   int num_threads_;
-  ShapeDerivatives shape_derivatives_;
   struct State;
   std::unique_ptr<State> state_;
 };
