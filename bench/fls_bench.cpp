@@ -11,6 +11,7 @@
 // below) and reported as allocs/eval.
 #include <benchmark/benchmark.h>
 
+#include "fls_bench_grid.hpp"
 #include "recording_reporter.hpp"
 
 #include <algorithm>
@@ -47,29 +48,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace t3tune {
 namespace {
 
-constexpr int kNumPoints = 4096;
-
-FlsModel BenchModel(FlsType type, int num_inputs) {
-  std::vector<std::string> names;
-  for (int i = 0; i < num_inputs; ++i) names.push_back("x" + std::to_string(i + 1));
-  FlsModel m = FlsModel::MakeGrid(type, names, std::vector<std::array<double, 2>>(num_inputs, {-2.0, 2.0}),
-                                  std::vector<int>(num_inputs, 5), 1.5, 1.0);
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> w(-1.0, 1.0);
-  for (size_t l = 0; l < m.upper_rules.size(); ++l) {
-    m.upper_rules[l] = w(rng);
-    m.lower_rules[l] = type == FlsType::kT1 ? m.upper_rules[l] : w(rng);
-  }
-  return m;
-}
-
-std::vector<double> BenchPoints(int num_inputs) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
-  std::vector<double> x(static_cast<size_t>(kNumPoints * num_inputs));
-  for (double& v : x) v = u(rng);
-  return x;
-}
+using bench::BenchModel;
+using bench::BenchPoints;
+using bench::kNumPoints;
 
 // The baseline a first implementation would write: every MF at every level with std::pow, every rule, no
 // sharing between levels. T1 is the plain zero-order Takagi-Sugeno formula (no lower footprint).
