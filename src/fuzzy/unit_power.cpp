@@ -77,7 +77,9 @@ int UnitPowerPlan::Build(double p) {
     const int b = Build(f);
     return Add({Op::Kind::kProduct, a, b, p});
   }
-  if (!use_log_ && (f == 0.5 || f == 0.25)) {  // no log in this plan: square roots
+  // Square roots for 1/2 and 1/4 even when the plan has a log: a sqrt is correctly rounded and cheaper than an
+  // exp, and it runs beside the log instead of after it.
+  if ((f == 0.5 || f == 0.25) && (n == 0.0 || !use_log_)) {
     const int a = Build(2.0 * p);
     return Add({Op::Kind::kSqrt, a, 0, p});
   }

@@ -82,7 +82,7 @@ template <typename T>
 struct ActiveSide {
   std::vector<int> first, count;  // [input]
   std::vector<int> index;         // [slot] MF index within its input
-  std::vector<T> distance;        // [slot] |x - c|, then normalised by the width: in [0, 1)
+  std::vector<T> diff, width;     // [slot] |x - c| and the MF's width (diff < width): d = diff / width
   std::vector<T> value;           // [slot][level] membership
   std::vector<T> sum;             // [input][level] sum of the input's memberships
   std::vector<T> numerator;       // [level] sum over the spanned rules of firing * consequent
@@ -92,7 +92,8 @@ struct ActiveSide {
     first.assign(static_cast<size_t>(n), 0);
     count.assign(static_cast<size_t>(n), 0);
     index.assign(static_cast<size_t>(num_mfs), 0);
-    distance.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(0.0));  // UnitPowers reads whole chunks
+    diff.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(0.0));  // chunks read whole (finite padding)
+    width.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(1.0));
     value.assign(static_cast<size_t>(PaddedCount(num_mfs) * nq), T(0.0));  // whole chunks (TransposeChunk)
     sum.assign(static_cast<size_t>(n * nq), T(0.0));
     numerator.assign(static_cast<size_t>(nq), T(0.0));
@@ -102,6 +103,13 @@ struct ActiveSide {
 template <typename T, int kLevels, typename Math>
 T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
                  FlsRegressor<T>* regressor);
+
+// Slots whose powers are computed together: a whole vector batch for doubles, one at a time for Jets (their
+// derivative vectors make a wide chunk a large copy for nothing).
+template <typename T>
+constexpr int PowerChunk() {
+  return std::is_floating_point<T>::value ? kUnitPowerChunk : 1;
+}
 
 // Lanes per slot for the level arrays: up to 2 levels as they are, more padded to 4 or 8 (padding lanes have
 // membership 0), so that a per-level loop is whole vector registers.
@@ -145,15 +153,12 @@ class FlsWorkspace {
     const int num_mfs = layout.NumMfsTotal();
     upper_.Resize(num_inputs_, num_mfs, lanes_);
     lower_.Resize(num_inputs_, num_mfs, lanes_);
-    ones_row_.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(1.0));
-    power_scratch_.assign(static_cast<size_t>(UnitPowerScratchSize(layout.upper_powers, num_mfs) +
-                                              UnitPowerScratchSize(layout.lower_powers, num_mfs)),
-                          T(0.0));
-    upper_rows_.assign(static_cast<size_t>(lanes_), ones_row_.data());
-    lower_rows_.assign(static_cast<size_t>(lanes_), ones_row_.data());
-    const int max_mfs = layout.MaxMfsPerInput();
-    upper_candidate_.assign(static_cast<size_t>(max_mfs), T(0.0));
-    lower_candidate_.assign(static_cast<size_t>(max_mfs), T(0.0));
+    const int chunk = fls_internal::PowerChunk<T>();
+    power_scratch_.assign(
+        static_cast<size_t>((layout.upper_powers.NumRows() + layout.lower_powers.NumRows()) * chunk), T(0.0));
+    weight_.assign(static_cast<size_t>(lanes_), T(0.0));  // padding lanes weigh 0
+    keep_.assign(static_cast<size_t>(2 * chunk), T(1.0));
+    for (int q = 0; q < num_levels_; ++q) weight_[static_cast<size_t>(q)] = T(layout.level_weight[static_cast<size_t>(q)]);
     prefix_.assign(static_cast<size_t>((num_inputs_ + 1) * lanes_), T(0.0));
     level_scratch_.assign(static_cast<size_t>(4 * lanes_), T(0.0));
   }
@@ -169,10 +174,9 @@ class FlsWorkspace {
   int num_inputs_, num_levels_;
   int lanes_;  // per-slot stride of the level arrays: num_levels_, padded for doubles (see LevelLanes)
   fls_internal::ActiveSide<T> upper_, lower_;
-  std::vector<T> power_scratch_;                      // UnitPowers rows of both sides
-  std::vector<const T*> upper_rows_, lower_rows_;     // [lane] row of d^p, for level counts not fixed
-  std::vector<T> ones_row_;                           // d^p of a padding lane: membership 1 - 1 = 0
-  std::vector<T> upper_candidate_, lower_candidate_;  // [MF of one input] normalised distances
+  std::vector<T> power_scratch_;  // both power plans' rows for one chunk of slots (RunUnitPowerPlan)
+  std::vector<T> weight_;         // [lane] level_weight, 0 on padding lanes
+  std::vector<T> keep_;           // [side][chunk slot] 0 where d == 0 (power 0), else 1
   std::vector<T> prefix_;         // [depth][lane], for level counts not fixed at compile time
   std::vector<T> level_scratch_;  // 4 x [lane], likewise
 };
@@ -181,28 +185,37 @@ namespace fls_internal {
 
 #if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
 #define T3TUNE_HAVE_SHUFFLEVECTOR 1
-// value[s * 8 + q] = 1 - rows[q][s] for the 8 slots s of one chunk and 8 lanes q: an 8 x 8 transpose by
-// four 4 x 4 register transposes (8 shuffles each). The compiler's own vectorisation of the scalar loop
-// needed about 6x the instructions. rows[q] must hold 8 readable values.
-inline void TransposeChunk(const double* const* rows, double* value) {
-  typedef double V4 __attribute__((vector_size(32), aligned(8)));
-  const V4 one = {1.0, 1.0, 1.0, 1.0};
-  for (int qb = 0; qb < 8; qb += 4) {
-    for (int sb = 0; sb < 8; sb += 4) {
-      V4 a, b, c, d;  // (no helper returning a V4: that changes the ABI where AVX is off)
-      __builtin_memcpy(&a, rows[qb] + sb, sizeof a);
-      __builtin_memcpy(&b, rows[qb + 1] + sb, sizeof b);
-      __builtin_memcpy(&c, rows[qb + 2] + sb, sizeof c);
-      __builtin_memcpy(&d, rows[qb + 3] + sb, sizeof d);
-      const V4 t0 = __builtin_shufflevector(a, b, 0, 4, 2, 6), t1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
-      const V4 t2 = __builtin_shufflevector(c, d, 0, 4, 2, 6), t3 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
-      const V4 col[4] = {__builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t1, t3, 0, 1, 4, 5),
-                         __builtin_shufflevector(t0, t2, 2, 3, 6, 7), __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
-      for (int k = 0; k < 4; ++k) {
-        const V4 m = one - col[k];
-        __builtin_memcpy(value + (sb + k) * 8 + qb, &m, sizeof m);
-      }
-    }
+typedef double V8d __attribute__((vector_size(64), aligned(8)));
+typedef long long V8i __attribute__((vector_size(64), aligned(8)));
+
+// value[s * 8 + q] = 1 - power[q][s] for the 8 slots s of one chunk and 8 lanes q: an 8 x 8 register
+// transpose (24 two-source shuffles), written as whole 8-lane rows, the width the rule walk reads them in (a
+// narrower store under a wider load does not forward). (No helper returning a vector: that changes the ABI
+// where AVX is off.)
+inline void TransposeChunk(const V8d* power, double* value) {
+  V8d u[8], v[8];
+  for (int i = 0; i < 4; ++i) {
+    u[2 * i] = __builtin_shufflevector(power[2 * i], power[2 * i + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    u[2 * i + 1] = __builtin_shufflevector(power[2 * i], power[2 * i + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int h = 0; h < 8; h += 4) {
+    v[h + 0] = __builtin_shufflevector(u[h + 0], u[h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+    v[h + 1] = __builtin_shufflevector(u[h + 0], u[h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    v[h + 2] = __builtin_shufflevector(u[h + 1], u[h + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+    v[h + 3] = __builtin_shufflevector(u[h + 1], u[h + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  // Slot s sits in v[pair(s)]'s low or high half: slots 0, 4 <- v0, v4; 1, 5 <- v2, v6; 2, 6 <- v1, v5; ...
+  const V8d col[8] = {__builtin_shufflevector(v[0], v[4], 0, 1, 2, 3, 8, 9, 10, 11),
+                      __builtin_shufflevector(v[2], v[6], 0, 1, 2, 3, 8, 9, 10, 11),
+                      __builtin_shufflevector(v[1], v[5], 0, 1, 2, 3, 8, 9, 10, 11),
+                      __builtin_shufflevector(v[3], v[7], 0, 1, 2, 3, 8, 9, 10, 11),
+                      __builtin_shufflevector(v[0], v[4], 4, 5, 6, 7, 12, 13, 14, 15),
+                      __builtin_shufflevector(v[2], v[6], 4, 5, 6, 7, 12, 13, 14, 15),
+                      __builtin_shufflevector(v[1], v[5], 4, 5, 6, 7, 12, 13, 14, 15),
+                      __builtin_shufflevector(v[3], v[7], 4, 5, 6, 7, 12, 13, 14, 15)};
+  for (int k = 0; k < 8; ++k) {
+    const V8d m = 1.0 - col[k];
+    __builtin_memcpy(value + k * 8, &m, sizeof m);
   }
 }
 #endif
@@ -254,10 +267,6 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   const bool tied = layout.type == FlsType::kT1;  // lower footprint == upper, wlow == wbar
   ActiveSide<T>& up = ws->upper_;
   ActiveSide<T>& lo = ws->lower_;
-  int* up_index = up.index.data();
-  int* lo_index = lo.index.data();
-  T* up_dist = up.distance.data();
-  T* lo_dist = lo.distance.data();
   ++ws->evaluations;
 
   auto fill_regressor = [&](const T& v) {
@@ -267,10 +276,15 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
     }
   };
 
-  // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| / w < 1.
-  //    Every MF's distance is computed (no data-dependent branch for doubles), then the active ones compacted.
-  T* du = ws->upper_candidate_.data();
-  T* dl = ws->lower_candidate_.data();
+  // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| < w. Doubles
+  //    store every MF and advance the slot count by the test (no data-dependent branch); the division by the
+  //    width waits for stage 2, where it is one vector operation per chunk.
+  int* up_index = up.index.data();
+  int* lo_index = lo.index.data();
+  T* up_diff = up.diff.data();
+  T* up_width = up.width.data();
+  T* lo_diff = lo.diff.data();
+  T* lo_width = lo.width.data();
   bool any_empty = n == 0, lower_empty = false;
   int nu = 0, nl = 0;
   for (int i = 0; i < n; ++i) {
@@ -285,28 +299,33 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
     const T* wu = p.upper_widths + off;
     const T* wl = p.lower_widths + off;
     const ClampResult<T> xi = ClampToCentres(x[i], c, count);
-    for (int j = 0; j < count; ++j) {
-      T diff = abs(xi - c[j]);
-      if (!kPlain && diff == T(0.0)) diff = T(0.0);  // |.| has no derivative at 0; SPEC takes it as 0
-      du[j] = diff / wu[j];
-      if (!tied) dl[j] = diff / wl[j];
-    }
     const int start_u = nu, start_l = nl;
     for (int j = 0; j < count; ++j) {
-      const bool in_upper = du[j] < T(1.0);
-      if (kPlain || in_upper) {
+      T diff = abs(xi - c[j]);
+      if constexpr (kPlain) {
         up_index[nu] = j;
-        up_dist[nu] = du[j];
-        nu += in_upper;
-      }
-    }
-    if (!tied) {
-      for (int j = 0; j < count; ++j) {
-        const bool in_lower = dl[j] < T(1.0);
-        if (kPlain || in_lower) {
+        up_diff[nu] = diff;
+        up_width[nu] = wu[j];
+        nu += diff < wu[j];
+        if (!tied) {
           lo_index[nl] = j;
-          lo_dist[nl] = dl[j];
-          nl += in_lower;
+          lo_diff[nl] = diff;
+          lo_width[nl] = wl[j];
+          nl += diff < wl[j];
+        }
+      } else {
+        if (diff == T(0.0)) diff = T(0.0);  // |.| has no derivative at 0; SPEC takes it as 0
+        if (diff < wu[j]) {
+          up_index[nu] = j;
+          up_diff[nu] = diff;
+          up_width[nu] = wu[j];
+          ++nu;
+        }
+        if (!tied && diff < wl[j]) {
+          lo_index[nl] = j;
+          lo_diff[nl] = diff;
+          lo_width[nl] = wl[j];
+          ++nl;
         }
       }
     }
@@ -326,55 +345,83 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   }
   const bool use_lower = !tied && !lower_empty;  // else every lower firing is 0
 
-  // 2. Memberships 1 - d^p at every level ([slot][level]) and their per-input sums (the denominator
-  //    factorises over inputs).
-  // Both sides' powers in one call (they share the log and exp batches).
-  const T* upper_rows_local[kLocal];
-  const T* lower_rows_local[kLocal];
-  const T** upper_rows = kLevels > 0 ? upper_rows_local : ws->upper_rows_.data();
-  const T** lower_rows = kLevels > 0 ? lower_rows_local : ws->lower_rows_.data();
-  for (int q = nr; q < nq; ++q) upper_rows[q] = lower_rows[q] = ws->ones_row_.data();  // padding lanes
-  {
-    UnitPowerJob<T> jobs[2];
-    int num_jobs = 0;
-    if (!layout.upper_powers.IsIdentity()) jobs[num_jobs++] = {&layout.upper_powers, up_dist, nu, upper_rows};
-    if (use_lower && !layout.lower_powers.IsIdentity()) {
-      jobs[num_jobs++] = {&layout.lower_powers, lo_dist, nl, lower_rows};
-    }
-    if (num_jobs > 0) UnitPowers<T, Math>(jobs, num_jobs, ws->power_scratch_.data());
-    if (layout.upper_powers.IsIdentity()) upper_rows[0] = up_dist;  // levels {1}: d itself
-    if (layout.lower_powers.IsIdentity()) lower_rows[0] = lo_dist;
-  }
-  auto memberships = [&](ActiveSide<T>& side, const T* const* rows_in) {
-    T* value = side.value.data();
-    // A private copy of the row pointers: the originals' address went to UnitPowers, so every store to
-    // value would otherwise force all of them to be reloaded.
-    const T* rows_local[kLocal];
-    const T* const* rows = rows_in;
-    if constexpr (kLevels > 0) {
-      for (int q = 0; q < kLevels; ++q) rows_local[q] = rows_in[q];
-      rows = rows_local;
-    }
+  // 2. Memberships 1 - d^p at every level ([slot][lane]), a chunk of slots at a time, and their per-input
+  //    sums (the denominator factorises over inputs). The two sides' power chains are independent and
+  //    long (log, then exp): both are started before either is read, so that the CPU overlaps them.
+  constexpr int kChunk = PowerChunk<T>();
+  // The plans' rows for one chunk, upper then lower: row r of a side at rows[r * kChunk + k].
+  T* const rows_up = ws->power_scratch_.data();
+  T* const rows_lo = rows_up + layout.upper_powers.NumRows() * kChunk;
+  T* const keep_up = ws->keep_.data();  // [chunk slot] 0 where d == 0, else 1
+  T* const keep_lo = keep_up + kChunk;
+  // d = diff / width, then the plan. At d == 0 (x on a centre) the power is 0 with derivative 0 (SPEC): row 0
+  // gets 1 there, so that log stays finite, and keep = 0 multiplies the powers to an exact 0.
+  auto powers = [&](const ActiveSide<T>& side, const UnitPowerPlan& plan, int c, T* rows, T* keep) {
 #ifdef T3TUNE_HAVE_SHUFFLEVECTOR
-    if constexpr (kLevels == 8 && std::is_same<T, double>::value) {
-      // Whole chunks (rows and value are padded to them), then the per-input sums from the lanes.
-      for (int c = 0; c < side.total; c += kUnitPowerChunk) {
-        const double* chunk_rows[8];
-        for (int q = 0; q < 8; ++q) chunk_rows[q] = rows[q] + c;
-        TransposeChunk(chunk_rows, value + c * 8);
+    if constexpr (kChunk == 8 && std::is_same<T, double>::value) {
+      // In explicit 8-wide vectors: the compiler's own vectorisation left scalar pieces and narrow stores.
+      V8d num, den;
+      __builtin_memcpy(&num, side.diff.data() + c, sizeof num);
+      __builtin_memcpy(&den, side.width.data() + c, sizeof den);
+      const V8d d = num / den;
+      const V8d one = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+      const V8i zero = d == 0.0;
+      const V8d keep_v = (V8d)((V8i)one & ~zero);
+      const V8d safe = d + (V8d)((V8i)one & zero);
+      __builtin_memcpy(keep, &keep_v, sizeof keep_v);
+      __builtin_memcpy(rows, &safe, sizeof safe);
+    } else
+#endif
+    {
+      for (int k = 0; k < kChunk; ++k) {
+        const T d = side.diff[static_cast<size_t>(c + k)] / side.width[static_cast<size_t>(c + k)];
+        const bool zero = d == T(0.0);
+        keep[k] = T(static_cast<double>(!zero));
+        rows[k] = d + T(static_cast<double>(zero));
       }
-      for (int i = 0; i < n; ++i) {
-        T sum[8] = {};
-        const int begin = side.first[static_cast<size_t>(i)];
-        const int end = begin + side.count[static_cast<size_t>(i)];
-        for (int s = begin; s < end; ++s) {
-          for (int q = 0; q < 8; ++q) sum[q] += value[s * 8 + q];
+    }
+    if (!plan.IsIdentity()) RunUnitPowerPlan<T, Math, kChunk>(plan, rows, kChunk, kChunk);
+  };
+  // value[slot][q] = 1 - power_q (real lanes), 0 (padding lanes).
+  auto values = [&](ActiveSide<T>& side, const UnitPowerPlan& plan, int c, const T* rows, const T* keep) {
+    T* value = side.value.data();
+    const int* out_row = plan.output_row().data();
+#ifdef T3TUNE_HAVE_SHUFFLEVECTOR
+    if constexpr (kLevels == 8 && kChunk == 8 && std::is_same<T, double>::value) {
+      V8d keep_v, power[8];
+      __builtin_memcpy(&keep_v, keep, sizeof keep_v);
+      for (int q = 0; q < 8; ++q) {
+        if (q < nr) {
+          __builtin_memcpy(&power[q], rows + out_row[q] * kChunk, sizeof power[q]);
+          power[q] *= keep_v;
+        } else {
+          power[q] = keep_v - keep_v + 1.0;  // padding lane: power 1, membership 0
         }
-        for (int q = 0; q < 8; ++q) side.sum[static_cast<size_t>(i * 8 + q)] = sum[q];
       }
+      TransposeChunk(power, value + c * 8);
       return;
     }
 #endif
+    for (int q = 0; q < nq; ++q) {
+      if (q < nr) {
+        const T* row = rows + out_row[q] * kChunk;
+        for (int k = 0; k < kChunk; ++k) value[(c + k) * nq + q] = T(1.0) - row[k] * keep[k];
+      } else {
+        for (int k = 0; k < kChunk; ++k) value[(c + k) * nq + q] = T(0.0);
+      }
+    }
+  };
+  const int total = std::max(up.total, use_lower ? lo.total : 0);
+  for (int c = 0; c < total; c += kChunk) {
+    const bool in_up = c < up.total;
+    const bool in_lo = use_lower && c < lo.total;
+    if (in_up) powers(up, layout.upper_powers, c, rows_up, keep_up);
+    if (in_lo) powers(lo, layout.lower_powers, c, rows_lo, keep_lo);
+    if (in_up) values(up, layout.upper_powers, c, rows_up, keep_up);
+    if (in_lo) values(lo, layout.lower_powers, c, rows_lo, keep_lo);
+  }
+  auto sums = [&](ActiveSide<T>& side) {
+    const T* value = side.value.data();
     for (int i = 0; i < n; ++i) {
       T sum_local[kLocal];
       T* sum = kLevels > 0 ? sum_local : &side.sum[static_cast<size_t>(i * nq)];
@@ -382,28 +429,15 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       const int begin = side.first[static_cast<size_t>(i)];
       const int end = begin + side.count[static_cast<size_t>(i)];
       for (int s = begin; s < end; ++s) {
-        if constexpr (kLevels > 0) {
-          // Through a local: a store to value may alias the rows, which would force a reload per lane.
-          T v[kLocal];
-          for (int q = 0; q < kLevels; ++q) v[q] = T(1.0) - rows[q][s];
-          for (int q = 0; q < kLevels; ++q) {
-            value[s * kLevels + q] = v[q];
-            sum[q] += v[q];
-          }
-        } else {
-          for (int q = 0; q < nq; ++q) {
-            value[s * nq + q] = T(1.0) - rows[q][s];
-            sum[q] += value[s * nq + q];
-          }
-        }
+        for (int q = 0; q < nq; ++q) sum[q] += value[s * nq + q];
       }
       if (kLevels > 0) {
         for (int q = 0; q < nq; ++q) side.sum[static_cast<size_t>(i * nq + q)] = sum[q];
       }
     }
   };
-  memberships(up, upper_rows);
-  if (use_lower) memberships(lo, lower_rows);
+  sums(up);
+  if (use_lower) sums(lo);
 
   // 3. Numerators per level: sum over the spanned rules of firing * consequent.
   T* dyn = ws->level_scratch_.data();  // [ones | t | num | gain] when kLevels == 0
@@ -458,33 +492,49 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   if (use_lower) accumulate(lo, p.lower_rules);
 
   // 4. Type reduction: y = sum_q weight_q * N_q / D_q, D_q = prod_i sum_upper_iq + prod_i sum_lower_iq.
-  //    gain_q = weight_q / D_q is kept for the regressor.
-  T gain_local[kLocal];
+  //    gain_q = weight_q / D_q is kept for the regressor. Lane-wise (padding lanes: D = 0, weight 0, gain 0);
+  //    y is summed over the real levels in order.
+  T gain_local[kLocal], den_local[kLocal], num_total_local[kLocal];
   T* gain = kLevels > 0 ? gain_local : dyn + 3 * nq;
-  T y = T(0.0);
+  T* den = kLevels > 0 ? den_local : dyn;  // (dyn's ones are not needed any more)
+  T* num_total = kLevels > 0 ? num_total_local : dyn + nq;
+  const T* weight = ws->weight_.data();
+  for (int q = 0; q < nq; ++q) {
+    den[q] = up.sum[static_cast<size_t>(q)];
+    num_total[q] = up.numerator[static_cast<size_t>(q)];
+  }
+  for (int i = 1; i < n; ++i) {
+    for (int q = 0; q < nq; ++q) den[q] *= up.sum[static_cast<size_t>(i * nq + q)];
+  }
+  if (use_lower) {
+    T den_lower_local[kLocal];
+    T* den_lower = kLevels > 0 ? den_lower_local : dyn + 2 * nq;
+    for (int q = 0; q < nq; ++q) den_lower[q] = lo.sum[static_cast<size_t>(q)];
+    for (int i = 1; i < n; ++i) {
+      for (int q = 0; q < nq; ++q) den_lower[q] *= lo.sum[static_cast<size_t>(i * nq + q)];
+    }
+    for (int q = 0; q < nq; ++q) {
+      den[q] += den_lower[q];
+      num_total[q] += lo.numerator[static_cast<size_t>(q)];
+    }
+  }
+  // A zero D_q happens only by underflow (every active MF has U > 0): that level contributes 0.
+  for (int q = 0; q < nq; ++q) {
+    const bool zero = den[q] == T(0.0);
+    gain[q] = weight[q] / (zero ? T(1.0) : den[q]);
+    gain[q] = zero ? T(0.0) : gain[q];
+  }
   bool zero_denominator = false;
-  for (int q = nr; q < nq; ++q) gain[q] = T(0.0);
+  T y = T(0.0);
   for (int q = 0; q < nr; ++q) {
-    T denominator = up.sum[static_cast<size_t>(q)];
-    for (int i = 1; i < n; ++i) denominator *= up.sum[static_cast<size_t>(i * nq + q)];
-    T numerator = up.numerator[static_cast<size_t>(q)];
-    if (use_lower) {
-      T dl = lo.sum[static_cast<size_t>(q)];
-      for (int i = 1; i < n; ++i) dl *= lo.sum[static_cast<size_t>(i * nq + q)];
-      denominator += dl;
-      numerator += lo.numerator[static_cast<size_t>(q)];
-    }
-    if (denominator == T(0.0)) {  // only by underflow: every active MF has U > 0
-      zero_denominator = true;
-      gain[q] = T(0.0);
-      continue;
-    }
-    gain[q] = layout.level_weight[static_cast<size_t>(q)] / denominator;
-    y += gain[q] * numerator;
-    // T1: the tied lower half doubles both sums; the regressor splits dy/dw evenly between the two halves.
-    if (tied) gain[q] *= 0.5;
+    zero_denominator = zero_denominator || den[q] == T(0.0);
+    y += gain[q] * num_total[q];
   }
   if (zero_denominator) ++ws->zero_denominators;
+  // T1: the tied lower half doubles both sums; the regressor splits dy/dw evenly between the two halves.
+  if (tied) {
+    for (int q = 0; q < nq; ++q) gain[q] *= 0.5;
+  }
 
   // 5. Regressor: xi_l = sum_q gain_q * firing_lq, written for the spanned rules only.
   if (regressor != nullptr) {

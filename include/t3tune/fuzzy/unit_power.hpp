@@ -11,9 +11,10 @@
 // builds each exponent, once, from the cheapest pieces:
 // - an integer n <= 8: products (d^5 = d^2 * d^3);
 // - the sum of two exponents already built: one product (0.4 = 0.2 + 0.2, 0.7 = 0.2 + 0.5, 2.5 = 2 + 0.5);
-// - otherwise exp(p * log d), log d computed once per distance; when no exponent needs a log, quarters come
-//   from square roots instead (0.5 = sqrt d, 0.25 = sqrt sqrt d).
-// With the default T3 levels that is one log, two exps and a few products per distance and footprint side,
+// - 1/2 and 1/4 from square roots (0.5 = sqrt d, 0.25 = sqrt sqrt d; with no log in the plan, any n + 1/4
+//   and n + 1/2 too);
+// - otherwise exp(p * log d), log d computed once per distance.
+// With the default T3 levels that is one log, one exp, square roots and products per distance and side,
 // instead of six pow() calls. Every route agrees with pow() to 1e-14 relative or 1e-16 absolute (exp(p log d)
 // loses relative accuracy as |p log d| grows, only for powers far below what 1 - d^p resolves).
 // Per job, its logs run as one batch, then all its exps as one (vectorised in the double evaluator).
@@ -114,14 +115,65 @@ struct UnitPowerJob {
   const T** out = nullptr;  // plan->NumOutputs() pointers, into the scratch
 };
 
+// The plan's rows over `width` columns (kWidth > 0 fixes it at compile time, for straight vector code): row r
+// of column m is base[r * stride + m]; row 0 must hold the distances with zeros replaced by 1 (so that log and
+// sqrt stay finite, Jets too). Fills row 1 (log d, when the plan needs it) and every op's row. Math supplies
+// the batches; with PolyBatchMath, width must be a multiple of kUnitPowerChunk.
+template <typename T, typename Math, int kWidth = 0>
+inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int stride, int width_dynamic) {
+  using std::sqrt;
+  using Kind = UnitPowerPlan::Op::Kind;
+  const int width = kWidth > 0 ? kWidth : width_dynamic;
+  const int num_exp = plan.NumExp();
+  const UnitPowerPlan::Op* ops = plan.ops().data();
+  if (num_exp > 0) {
+    const T* safe = base;
+    T* const logs = base + stride;
+    Math::Log(safe, width, logs);
+    for (int k = 0; k < num_exp; ++k) {
+      const double p = ops[k].exponent;
+      T* r = base + (2 + k) * stride;
+      if constexpr (kWidth > 0) {
+        for (int m = 0; m < kWidth; ++m) r[m] = T(p * logs[m]);
+      } else {
+        FillChunks(r, width, [&](int m) { return T(p * logs[m]); });
+      }
+    }
+    if (stride == width) {
+      Math::Exp(base + 2 * stride, num_exp * width, base + 2 * stride);
+    } else {
+      for (int k = 0; k < num_exp; ++k) Math::Exp(base + (2 + k) * stride, width, base + (2 + k) * stride);
+    }
+  }
+  const int num_ops = static_cast<int>(plan.ops().size());
+  for (int k = num_exp; k < num_ops; ++k) {
+    T* r = base + ops[k].dest * stride;
+    const T* ra = base + ops[k].a * stride;
+    const T* rb = base + ops[k].b * stride;
+    const bool root = ops[k].kind == Kind::kSqrt;
+    if constexpr (kWidth > 0) {
+      // Through a local: r may alias ra or rb only as whole rows, never partly, but the compiler cannot know.
+      T v[kWidth];
+      if (root) {
+        for (int m = 0; m < kWidth; ++m) v[m] = sqrt(ra[m]);
+      } else {
+        for (int m = 0; m < kWidth; ++m) v[m] = ra[m] * rb[m];
+      }
+      for (int m = 0; m < kWidth; ++m) r[m] = v[m];
+    } else if (root) {
+      FillChunks(r, width, [&](int m) { return T(sqrt(ra[m])); });
+    } else {
+      FillChunks(r, width, [&](int m) { return T(ra[m] * rb[m]); });
+    }
+  }
+}
+
 // Runs the jobs one after the other (their batches are independent, so the CPU overlaps them). scratch: the
 // sum over the jobs of UnitPowerScratchSize(plan, count); job j's rows are consecutive, numbered as in
 // UnitPowerPlan::Op. Op-major: each op runs over a whole padded row, so the plan is read once per
 // call, not per distance. Math supplies the batches (StdBatchMath, or the double evaluator's kernels).
 template <typename T, typename Math = StdBatchMath>
 void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
-  using std::sqrt;
-  using Kind = UnitPowerPlan::Op::Kind;
   T* base = scratch;
   for (int j = 0; j < num_jobs; ++j) {
     const UnitPowerPlan& plan = *jobs[j].plan;
@@ -132,30 +184,8 @@ void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
     // padding past count reads whatever finite values d holds there (see UnitPowerJob).
     bool any_zero = false;
     for (int m = 0; m < count; ++m) any_zero = any_zero || d[m] == T(0.0);
-    T* const safe = base;
-    FillChunks(safe, stride, [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
-    const int num_exp = plan.NumExp();
-    const UnitPowerPlan::Op* ops = plan.ops().data();
-    if (num_exp > 0) {
-      T* const logs = base + stride;
-      Math::Log(safe, stride, logs);
-      for (int k = 0; k < num_exp; ++k) {
-        const double p = ops[k].exponent;
-        FillChunks(base + (2 + k) * stride, stride, [&](int m) { return T(p * logs[m]); });
-      }
-      Math::Exp(base + 2 * stride, num_exp * stride, base + 2 * stride);
-    }
-    const int num_ops = static_cast<int>(plan.ops().size());
-    for (int k = num_exp; k < num_ops; ++k) {
-      T* r = base + ops[k].dest * stride;
-      const T* ra = base + ops[k].a * stride;
-      if (ops[k].kind == Kind::kSqrt) {
-        FillChunks(r, stride, [&](int m) { return T(sqrt(ra[m])); });
-      } else {
-        const T* rb = base + ops[k].b * stride;
-        FillChunks(r, stride, [&](int m) { return T(ra[m] * rb[m]); });
-      }
-    }
+    FillChunks(base, stride, [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
+    RunUnitPowerPlan<T, Math>(plan, base, stride, stride);
     const int* out_row = plan.output_row().data();
     const int nq = plan.NumOutputs();
     for (int q = 0; q < nq; ++q) jobs[j].out[q] = base + out_row[q] * stride;
