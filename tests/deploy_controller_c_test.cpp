@@ -383,21 +383,40 @@ TEST(DeployControllerC, ClosedLoopRunsOfTheCaseStudyAgreeAtEveryStep) {
 
 TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastBits) {
   // The paper's literal composition is unstable (SPEC section 4, problem (a); the run ends with a non-finite
-  // input at t = 2.32 s): a perturbation grows roughly like e^(6 t) inside it. The FLS of the two sides differ in
-  // their last bits (docs/deploy.md), so 1e-16 becomes 1e-12 after about 1.5 s. Both are held to 1e-12 over the
-  // first second of the closed loop, every step; the time at which they part is reported.
+  // input at t = 2.32 s), so any difference in the last bits grows until it shows. The FLS of the two sides
+  // differ in their last bits (docs/deploy.md); how soon that shows depends on which bits, so the yardstick is
+  // the loop itself: the library against a second library controller whose FLS consequents are moved up by
+  // 1 ulp before every step (ulp-level noise in the FLS output, as between the two implementations). The generated code must stay within 1e-12 of the library at least half as long as that
+  // (and every step before), i.e. it differs from the library no more than ulp-level noise would.
   const Variant& v = FindVariant("paper");
+  double t_ulp = -1.0;
+  {
+    ControllerState a(v.config), b(v.config);
+    ControllerWorkspace wa(v.config), wb(v.config);
+    RunLoop(v.config, {}, [&](const ControllerInput& in, const double*) {
+      const ControllerOutput out_a = Step(v.config, in, &a, &wa);
+      for (double& w : b.wbar) w = std::nextafter(w, HUGE_VAL);
+      const ControllerOutput out_b = Step(v.config, in, &b, &wb);
+      std::string bad;
+      CompareOutputs(out_b, out_a, &bad);
+      CompareStates(b, a, &bad);
+      if (!bad.empty() && t_ulp < 0.0) t_ulp = in.t;
+      return out_a;
+    });
+  }
+  ASSERT_GT(t_ulp, 0.0);  // the instability does amplify ulp noise within the run
   Compiled& c = CompiledVariant(v);
   ControllerState state(v.config);
   ControllerWorkspace ws(v.config);
   c.lib->Init();
   double worst = 0.0, t_part = -1.0;
+  const double t_hold = 0.5 * t_ulp;
   const int steps = RunLoop(v.config, {}, [&](const ControllerInput& in, const double*) {
     const ControllerOutput lib = Step(v.config, in, &state, &ws);
     const ControllerOutput gen = c.lib->Step(in);
     std::string bad;
     const double diff = std::max(CompareOutputs(gen, lib, &bad), CompareStates(c.lib->GetState(), state, &bad));
-    if (in.t <= 1.0) {
+    if (in.t <= t_hold) {
       worst = std::max(worst, diff);
       EXPECT_TRUE(bad.empty()) << "t = " << in.t << ": " << bad;
     }
@@ -406,8 +425,9 @@ TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastB
   });
   EXPECT_GT(steps, 2000);
   EXPECT_LT(steps, 10001);  // the preset diverges, as the simulator reports
-  std::printf("[ paper   ] max diff %.3g over t <= 1 s; > 1e-12 from t = %.3f s; diverged after %d steps\n", worst,
-              t_part, steps);
+  std::printf("[ paper   ] 1-ulp consequent noise parts the library from itself (> 1e-12) at t = %.3f s; the "
+              "generated code: max diff %.3g over t <= %.3f s, > 1e-12 from t = %.3f s; diverged after %d steps\n",
+              t_ulp, worst, t_hold, t_part, steps);
 }
 
 TEST(DeployControllerC, GeneratedControllerDrivingItsOwnPlantTracksTheLibraryRun) {
