@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/io/input_error.hpp"
@@ -108,7 +109,7 @@ TEST(LogReader, InputNamesAreChecked) {
 
 // Runs the program; returns its exit status and its standard error.
 int RunProgram(const std::string& args, std::string* err) {
-  const std::string err_path = ::testing::TempDir() + "ident_cli_err.txt";
+  const std::string err_path = ::testing::TempDir() + "ident_cli_err_" + std::to_string(getpid()) + ".txt";
   const std::string cmd = std::string(T3TUNE_BINARY) + " " + args + " >/dev/null 2>" + err_path;
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err_path);

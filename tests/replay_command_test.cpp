@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
 #include "t3tune/io/csv_table.hpp"
 #include "t3tune/sim/open_loop.hpp"
@@ -13,7 +14,7 @@ namespace t3tune {
 namespace {
 
 int RunT3tune(const std::string& args, std::string* err) {
-  const std::string err_path = testing::TempDir() + "/replay_err.txt";
+  const std::string err_path = testing::TempDir() + "/replay_err_" + std::to_string(getpid()) + ".txt";
   const int status = std::system((std::string(T3TUNE_BINARY) + " " + args + " > /dev/null 2> " + err_path).c_str());
   std::ifstream f(err_path);
   std::stringstream ss;

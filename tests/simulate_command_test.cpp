@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
 #include "t3tune/io/csv_table.hpp"
 #include "t3tune/io/json_file.hpp"
@@ -14,7 +15,7 @@ namespace {
 const std::string kConfigs = std::string(T3TUNE_TEST_DATA_DIR) + "/configs";
 
 int RunT3tune(const std::string& args, std::string* err) {
-  const std::string err_path = testing::TempDir() + "/simulate_err.txt";
+  const std::string err_path = testing::TempDir() + "/simulate_err_" + std::to_string(getpid()) + ".txt";
   const int status = std::system((std::string(T3TUNE_BINARY) + " " + args + " > /dev/null 2> " + err_path).c_str());
   std::ifstream f(err_path);
   std::stringstream ss;
