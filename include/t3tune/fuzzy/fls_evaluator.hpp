@@ -380,7 +380,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
         rows[k] = d + T(static_cast<double>(zero));
       }
     }
-    if (!plan.IsIdentity()) RunUnitPowerPlan<T, Math, kChunk>(plan, rows, kChunk, kChunk);
+    if (!plan.IsIdentity()) RunUnitPowerPlan<T, Math, kChunk>(plan, rows, kChunk);
   };
   // value[slot][q] = 1 - power_q (real lanes), 0 (padding lanes).
   auto values = [&](ActiveSide<T>& side, const UnitPowerPlan& plan, int c, const T* rows, const T* keep) {
@@ -388,6 +388,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
     const int* out_row = plan.output_row().data();
 #ifdef T3TUNE_HAVE_SHUFFLEVECTOR
     if constexpr (kLevels == 8 && kChunk == 8 && std::is_same<T, double>::value) {
+      const V8d one = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
       V8d keep_v, power[8];
       __builtin_memcpy(&keep_v, keep, sizeof keep_v);
       for (int q = 0; q < 8; ++q) {
@@ -395,7 +396,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
           __builtin_memcpy(&power[q], rows + out_row[q] * kChunk, sizeof power[q]);
           power[q] *= keep_v;
         } else {
-          power[q] = keep_v - keep_v + 1.0;  // padding lane: power 1, membership 0
+          power[q] = one;  // padding lane: power 1, membership 0
         }
       }
       TransposeChunk(power, value + c * 8);
@@ -440,7 +441,9 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   if (use_lower) sums(lo);
 
   // 3. Numerators per level: sum over the spanned rules of firing * consequent.
-  T* dyn = ws->level_scratch_.data();  // [ones | t | num | gain] when kLevels == 0
+  // When kLevels == 0: [ones | t | num | gain] here; stage 4 reuses the first three for den, num_total and
+  // den_lower once the rule walks are done.
+  T* dyn = ws->level_scratch_.data();
   T ones_local[kLocal];
   T* ones = kLevels > 0 ? ones_local : dyn;
   for (int q = 0; q < nq; ++q) ones[q] = T(1.0);
@@ -496,7 +499,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   //    y is summed over the real levels in order.
   T gain_local[kLocal], den_local[kLocal], num_total_local[kLocal];
   T* gain = kLevels > 0 ? gain_local : dyn + 3 * nq;
-  T* den = kLevels > 0 ? den_local : dyn;  // (dyn's ones are not needed any more)
+  T* den = kLevels > 0 ? den_local : dyn;
   T* num_total = kLevels > 0 ? num_total_local : dyn + nq;
   const T* weight = ws->weight_.data();
   for (int q = 0; q < nq; ++q) {

@@ -116,11 +116,11 @@ struct UnitPowerJob {
 };
 
 // The plan's rows over `width` columns (kWidth > 0 fixes it at compile time, for straight vector code): row r
-// of column m is base[r * stride + m]; row 0 must hold the distances with zeros replaced by 1 (so that log and
+// of column m is base[r * width + m]; row 0 must hold the distances with zeros replaced by 1 (so that log and
 // sqrt stay finite, Jets too). Fills row 1 (log d, when the plan needs it) and every op's row. Math supplies
 // the batches; with PolyBatchMath, width must be a multiple of kUnitPowerChunk.
 template <typename T, typename Math, int kWidth = 0>
-inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int stride, int width_dynamic) {
+inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynamic) {
   using std::sqrt;
   using Kind = UnitPowerPlan::Op::Kind;
   const int width = kWidth > 0 ? kWidth : width_dynamic;
@@ -128,28 +128,24 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int stride, int
   const UnitPowerPlan::Op* ops = plan.ops().data();
   if (num_exp > 0) {
     const T* safe = base;
-    T* const logs = base + stride;
+    T* const logs = base + width;
     Math::Log(safe, width, logs);
     for (int k = 0; k < num_exp; ++k) {
       const double p = ops[k].exponent;
-      T* r = base + (2 + k) * stride;
+      T* r = base + (2 + k) * width;
       if constexpr (kWidth > 0) {
         for (int m = 0; m < kWidth; ++m) r[m] = T(p * logs[m]);
       } else {
         FillChunks(r, width, [&](int m) { return T(p * logs[m]); });
       }
     }
-    if (stride == width) {
-      Math::Exp(base + 2 * stride, num_exp * width, base + 2 * stride);
-    } else {
-      for (int k = 0; k < num_exp; ++k) Math::Exp(base + (2 + k) * stride, width, base + (2 + k) * stride);
-    }
+    Math::Exp(base + 2 * width, num_exp * width, base + 2 * width);  // the exp rows are consecutive
   }
   const int num_ops = static_cast<int>(plan.ops().size());
   for (int k = num_exp; k < num_ops; ++k) {
-    T* r = base + ops[k].dest * stride;
-    const T* ra = base + ops[k].a * stride;
-    const T* rb = base + ops[k].b * stride;
+    T* r = base + ops[k].dest * width;
+    const T* ra = base + ops[k].a * width;
+    const T* rb = base + ops[k].b * width;
     const bool root = ops[k].kind == Kind::kSqrt;
     if constexpr (kWidth > 0) {
       // Through a local: r may alias ra or rb only as whole rows, never partly, but the compiler cannot know.
@@ -185,7 +181,7 @@ void UnitPowers(const UnitPowerJob<T>* jobs, int num_jobs, T* scratch) {
     bool any_zero = false;
     for (int m = 0; m < count; ++m) any_zero = any_zero || d[m] == T(0.0);
     FillChunks(base, stride, [&](int m) { return d[m] == T(0.0) ? T(1.0) : d[m]; });
-    RunUnitPowerPlan<T, Math>(plan, base, stride, stride);
+    RunUnitPowerPlan<T, Math>(plan, base, stride);
     const int* out_row = plan.output_row().data();
     const int nq = plan.NumOutputs();
     for (int q = 0; q < nq; ++q) jobs[j].out[q] = base + out_row[q] * stride;
