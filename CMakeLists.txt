@@ -38,6 +38,10 @@ target_include_directories(t3tune PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_options(t3tune PRIVATE ${T3TUNE_WARNINGS})
+# The vectorised evaluator: with errno semantics GCC turns every sqrt into a scalar call behind a check (the
+# evaluator's arguments are never negative, and nothing reads errno). Results are the same bits.
+set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}"
   T3TUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json

@@ -134,7 +134,9 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
       const double p = ops[k].exponent;
       T* r = base + (2 + k) * width;
       if constexpr (kWidth > 0) {
-        for (int m = 0; m < kWidth; ++m) r[m] = T(p * logs[m]);
+        T v[kWidth];  // through a local, as below: written as one whole row
+        for (int m = 0; m < kWidth; ++m) v[m] = T(p * logs[m]);
+        for (int m = 0; m < kWidth; ++m) r[m] = v[m];
       } else {
         FillChunks(r, width, [&](int m) { return T(p * logs[m]); });
       }
