@@ -170,6 +170,41 @@ TEST(UnitPower, PlanReusesPowers) {
   EXPECT_EQ(UnitPowerPlan({2.0, 3.0, 8.0, 0.5, 0.25}).NumExp(), 0);  // products and square roots only
 }
 
+// The AVX-512 evaluator's direct route for the plan's exp ops (UnitPowSeries) against std::pow: relative
+// 2e-15 (18 ulp; measured at most 8) over (0, 1], subnormals included, and exactly 1 at d == 1.
+TEST(UnitPowSeries, DirectPowerMatchesPow) {
+  if (!BatchPowSeriesIsDirect()) GTEST_SKIP() << "no AVX-512 on this CPU: BatchPowSeries is std::pow here";
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> d = {1.0, 0.5, 0.25, 1.0 - 0x1p-53, 0x1p-1022, 1e-310, 5e-324, 1e-300, 1e-8};
+  for (int k = 0; k < 20000; ++k) d.push_back(u(rng));
+  for (int k = 0; k < 4000; ++k) d.push_back(std::pow(10.0, -320.0 * u(rng)));
+  const int n = static_cast<int>(d.size());
+  d.resize(static_cast<size_t>(PaddedCount(n)), 0.5);
+  std::vector<double> out(d.size());
+  for (double p : {0.05, 0.2, 0.3, 3.0 / 7.0, 0.5, 0.7, 0.8, 0.99, 1.0 / 0.7, 1.7, 2.0}) {
+    BatchPowSeries(UnitPowSeries(p), d.data(), n, out.data());
+    EXPECT_EQ(out[0], 1.0) << "p = " << p;
+    for (int i = 0; i < n; ++i) {
+      const double x = d[static_cast<size_t>(i)];
+      const double expected = std::pow(x, p);
+      const double tolerance = expected < 0x1p-1022 ? 5e-324 : 2e-15 * expected;
+      ASSERT_NEAR(out[static_cast<size_t>(i)], expected, tolerance) << "d = " << x << ", p = " << p;
+    }
+  }
+}
+
+// The default levels' exp ops (0.2 and 1/0.7) can take the direct route; an exponent above 2 cannot.
+TEST(UnitPowSeries, UsableOnlyUpToTheSeriesBound) {
+  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
+  std::vector<double> upper;
+  for (double a : lower) upper.push_back(1.0 / a);
+  EXPECT_TRUE(UnitPowerPlan(lower).SeriesUsable());
+  EXPECT_TRUE(UnitPowerPlan(upper).SeriesUsable());
+  EXPECT_FALSE(UnitPowerPlan({0.3, 1.0 / 0.3}).SeriesUsable());
+  EXPECT_EQ(UnitPowerPlan(upper).series().size(), static_cast<size_t>(UnitPowerPlan(upper).NumExp()));
+}
+
 // The vectorised double batches against the C library (dispatched to AVX2/AVX-512 where the CPU has them).
 TEST(BatchMath, LogAndExpWithinTwoUlp) {
   std::mt19937_64 rng(5);

@@ -1,10 +1,12 @@
 // The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double and compiled
 // three times (GCC function multiversioning, chosen once at load time by the CPU): plain x86-64 with the C
-// library's log/exp, AVX2 + FMA and AVX-512 with the vectorised kernels of poly_math.hpp. `flatten` inlines
+// library's log/exp, AVX2 + FMA with the vectorised kernels of poly_math.hpp, AVX-512 with those and the
+// direct powers of avx512_math.hpp. `flatten` inlines
 // the whole kernel into each version, so every loop in it is compiled for the same vector width (mixing
 // widths between a writer and the next reader made stores fail to forward and cost more than the work).
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
+#include "avx512_math.hpp"
 #include "poly_math.hpp"
 
 namespace t3tune {
@@ -28,7 +30,7 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const F
                                                                          const FlsParameters<double>& p,
                                                                          const double* x, FlsWorkspace<double>* ws,
                                                                          FlsRegressor<double>* regressor) {
-  return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
+  return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 
 #else

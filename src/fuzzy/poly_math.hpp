@@ -47,6 +47,29 @@ constexpr double kShift = 0x1.8p52;  // adding it rounds to an integer held in t
 // 2^k for an integer-valued k in [-1022, 1023].
 inline double TwoTo(double k) { return FromBits((ToBits(k + kShift) - ToBits(kShift) + 1023) << 52); }
 
+// *out = exp(r) for |r| <= ln2 / 2: Taylor series to r^13 by Estrin's scheme (a batch of 8 is latency-bound,
+// and Estrin's tree is 4 FMAs deep where Horner's rule is 13). For double and for GCC vectors of doubles
+// (through references: a vector passed by value would change the ABI where AVX is off).
+template <typename V>
+__attribute__((always_inline)) inline void ExpTaylor(const V& r, V* out) {
+  const V r2 = r * r;
+  const V r4 = r2 * r2;
+  const V r8 = r4 * r4;
+  const V a0 = 1.0 + r;
+  const V a1 = 1.0 / 2 + r * (1.0 / 6);
+  const V a2 = 1.0 / 24 + r * (1.0 / 120);
+  const V a3 = 1.0 / 720 + r * (1.0 / 5040);
+  const V a4 = 1.0 / 40320 + r * (1.0 / 362880);
+  const V a5 = 1.0 / 3628800 + r * (1.0 / 39916800);
+  const V a6 = 1.0 / 479001600 + r * (1.0 / 6227020800);
+  const V b0 = a0 + r2 * a1;
+  const V b1 = a2 + r2 * a3;
+  const V b2 = a4 + r2 * a5;
+  const V c0 = b0 + r4 * b1;
+  const V c1 = b2 + r4 * a6;
+  *out = c0 + r8 * c1;
+}
+
 __attribute__((always_inline)) inline double Exp(double x) {
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 0x1.62e42fefa3800p-1;
@@ -55,24 +78,8 @@ __attribute__((always_inline)) inline double Exp(double x) {
   x = Select(x > 709.8, 709.8, x);
   const double k = (x * kLog2e + kShift) - kShift;  // nearest integer to x / ln2
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;
-  // Taylor series to r^13 by Estrin's scheme: a batch of 8 is latency-bound, and Estrin's tree is 4 FMAs deep
-  // where Horner's rule is 13.
-  const double r2 = r * r;
-  const double r4 = r2 * r2;
-  const double r8 = r4 * r4;
-  const double a0 = 1.0 + r;
-  const double a1 = 1.0 / 2 + r * (1.0 / 6);
-  const double a2 = 1.0 / 24 + r * (1.0 / 120);
-  const double a3 = 1.0 / 720 + r * (1.0 / 5040);
-  const double a4 = 1.0 / 40320 + r * (1.0 / 362880);
-  const double a5 = 1.0 / 3628800 + r * (1.0 / 39916800);
-  const double a6 = 1.0 / 479001600 + r * (1.0 / 6227020800);
-  const double b0 = a0 + r2 * a1;
-  const double b1 = a2 + r2 * a3;
-  const double b2 = a4 + r2 * a5;
-  const double c0 = b0 + r4 * b1;
-  const double c1 = b2 + r4 * a6;
-  const double p = c0 + r8 * c1;
+  double p;
+  ExpTaylor(r, &p);
   // 2^k = 2^h * 2^(k - h), h = round(k / 2): both halves are normal numbers for k in [-1076, 1024], so
   // subnormal results come out right.
   const double h = (0.5 * k + kShift) - kShift;
@@ -106,6 +113,7 @@ __attribute__((always_inline)) inline double Log(double x) {
 // The batch policy of UnitPowers for these kernels. Batches are padded to whole kUnitPowerChunk chunks, so the
 // loops are straight vector code: a scalar tail of 2-7 values cost more than the whole vector part.
 struct PolyBatchMath {
+  static constexpr bool kDirectPow = false;
   static void Log(const double* in, int count, double* out) {
     for (int i = 0; i < count; i += kUnitPowerChunk) {
       for (int k = 0; k < kUnitPowerChunk; ++k) out[i + k] = poly_math::Log(in[i + k]);

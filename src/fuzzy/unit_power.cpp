@@ -43,6 +43,21 @@ UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
     }
   }
   for (double p : exponents) output_row_.push_back(row[static_cast<size_t>(Find(p))]);
+  for (int k = 0; k < num_exp_; ++k) {
+    series_.emplace_back(ops_[static_cast<size_t>(k)].exponent);
+    series_usable_ = series_usable_ && ops_[static_cast<size_t>(k)].exponent <= UnitPowSeries::kMaxExponent;
+  }
+}
+
+UnitPowSeries::UnitPowSeries(double exponent) : p(exponent) {
+  // m^p = (m c_i)^p * c_i^(-p) holds for the double c_i itself, so the table uses it, not the midpoint.
+  for (int i = 0; i < kTable; ++i) scale[i] = std::pow(Reciprocal(i), -p);
+  long double c = 1.0L;  // C(p, k) = C(p, k - 1) (p - k + 1) / k, in extended precision
+  coef[0] = 1.0;
+  for (int k = 1; k <= kDegree; ++k) {
+    c = c * (static_cast<long double>(p) - (k - 1)) / k;
+    coef[k] = static_cast<double>(c);
+  }
 }
 
 int UnitPowerPlan::Find(double p) const {

@@ -10,6 +10,7 @@ namespace {
 
 // The vectorised double batches of unit_power.hpp (the evaluator's kernels).
 struct VectorBatchMath {
+  static constexpr bool kDirectPow = false;
   static void Log(const double* in, int count, double* out) { BatchLog(in, count, out); }
   static void Exp(const double* in, int count, double* out) { BatchExp(in, count, out); }
 };

@@ -27,6 +27,23 @@
 
 namespace t3tune {
 
+// What a direct d^p kernel needs for one exponent p <= UnitPowSeries::kMaxExponent (the AVX-512 evaluator's
+// route for the plan's exp ops, poly_math's PowSeries): with d = 2^e * m, m in [1, 2), and c_i the reciprocal
+// of the midpoint of m's sixteenth i,
+//   d^p = 2^(p e) * c_i^(-p) * (1 + t)^p,   t = m c_i - 1, |t| < 1/32,
+// the binomial series of (1 + t)^p truncated after t^10 (error < 1e-18 for p <= 2). Its chain of dependent
+// operations is about a third of exp(p * log d)'s, and it is more accurate where |p log d| is large.
+struct UnitPowSeries {
+  static constexpr int kTable = 16;
+  static constexpr int kDegree = 10;
+  static constexpr double kMaxExponent = 2.0;
+  static constexpr double Reciprocal(int i) { return 1.0 / (1.0 + (i + 0.5) / kTable); }  // c_i
+  double p = 1.0;
+  double scale[kTable] = {};        // c_i^(-p)
+  double coef[kDegree + 1] = {};    // C(p, k), coef[0] = 1
+  explicit UnitPowSeries(double exponent = 1.0);
+};
+
 class UnitPowerPlan {
  public:
   // Ops read and write rows of one job's scratch: row 0 = d (zeros replaced by 1), row 1 = log d, rows
@@ -48,6 +65,10 @@ class UnitPowerPlan {
   // The single exponent 1 (levels {1}: T1, T2): d itself, no work.
   bool IsIdentity() const { return ops_.empty() && output_row_.size() == 1 && output_row_[0] == 0; }
   const std::vector<Op>& ops() const { return ops_; }                 // exp ops first, then dependency order
+  // Per exp op (ops()[k], k < NumExp()): the direct route's tables; usable when every exp op's exponent is at
+  // most UnitPowSeries::kMaxExponent (always so for the default levels).
+  const std::vector<UnitPowSeries>& series() const { return series_; }
+  bool SeriesUsable() const { return series_usable_; }
   const std::vector<int>& output_row() const { return output_row_; }  // the row holding d^p_q
 
  private:
@@ -63,6 +84,8 @@ class UnitPowerPlan {
   std::vector<Node> nodes_;
   std::vector<Op> ops_;
   std::vector<int> output_row_;
+  std::vector<UnitPowSeries> series_;
+  bool series_usable_ = true;
   int num_exp_ = 0;
   bool use_log_ = false;
 };
@@ -73,7 +96,9 @@ inline int PaddedCount(int count) { return (count + kUnitPowerChunk - 1) / kUnit
 
 // log and exp over a batch of PaddedCount(count) values (in == out allowed; the padding is overwritten).
 // StdBatchMath is the policy UnitPowers uses by default: the C library, or ceres' Jet functions by ADL.
+// A policy with kDirectPow also has Pow(d, series, out): d^p over one chunk without log and exp.
 struct StdBatchMath {
+  static constexpr bool kDirectPow = false;
   template <typename T>
   static void Log(const T* in, int count, T* out) {
     using std::log;
@@ -89,6 +114,10 @@ struct StdBatchMath {
 // library elsewhere. The double evaluator inlines the same kernels (fls_evaluator.cpp).
 void BatchLog(const double* in, int count, double* out);  // in > 0
 void BatchExp(const double* in, int count, double* out);  // underflows to 0 below about -745
+// d^series.p for d in (0, 1] over PaddedCount(count) values: the AVX-512 evaluator's direct route where the
+// CPU has AVX-512 (BatchPowSeriesIsDirect()), std::pow elsewhere. For tests and benchmarks of that route.
+void BatchPowSeries(const UnitPowSeries& series, const double* d, int count, double* out);
+bool BatchPowSeriesIsDirect();
 
 // Scratch values UnitPowers needs for up to max_count distances.
 inline int UnitPowerScratchSize(const UnitPowerPlan& plan, int max_count) {
@@ -118,7 +147,8 @@ struct UnitPowerJob {
 // The plan's rows over `width` columns (kWidth > 0 fixes it at compile time, for straight vector code): row r
 // of column m is base[r * width + m]; row 0 must hold the distances with zeros replaced by 1 (so that log and
 // sqrt stay finite, Jets too). Fills row 1 (log d, when the plan needs it) and every op's row. Math supplies
-// the batches; with PolyBatchMath, width must be a multiple of kUnitPowerChunk.
+// the batches; with PolyBatchMath, width must be a multiple of kUnitPowerChunk. With a kDirectPow policy and
+// a plan whose series are usable, the exp ops are direct powers of row 0 and row 1 is left alone.
 template <typename T, typename Math, int kWidth = 0>
 inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynamic) {
   using std::sqrt;
@@ -126,7 +156,13 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
   const int width = kWidth > 0 ? kWidth : width_dynamic;
   const int num_exp = plan.NumExp();
   const UnitPowerPlan::Op* ops = plan.ops().data();
-  if (num_exp > 0) {
+  bool direct = false;
+  if constexpr (Math::kDirectPow) direct = plan.SeriesUsable();
+  if (num_exp > 0 && direct) {
+    if constexpr (Math::kDirectPow) {
+      for (int k = 0; k < num_exp; ++k) Math::Pow(base, width, plan.series()[static_cast<size_t>(k)], base + (2 + k) * width);
+    }
+  } else if (num_exp > 0) {
     const T* safe = base;
     T* const logs = base + width;
     Math::Log(safe, width, logs);
