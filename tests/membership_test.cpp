@@ -205,6 +205,42 @@ TEST(UnitPowSeries, UsableOnlyUpToTheSeriesBound) {
   EXPECT_EQ(UnitPowerPlan(upper).series().size(), static_cast<size_t>(UnitPowerPlan(upper).NumExp()));
 }
 
+// The default levels' plans run as compiled programs (a change to the plan builder that loses the match
+// would silently cost the evaluator ~20 ns); other plans run the interpreter.
+TEST(UnitPowerPlan, DefaultLevelsMatchTheCompiledPrograms) {
+  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
+  std::vector<double> upper;
+  for (double a : lower) upper.push_back(1.0 / a);
+  EXPECT_EQ(UnitPowerPlan(upper).program(), 0);
+  EXPECT_EQ(UnitPowerPlan(lower).program(), 1);
+  EXPECT_EQ(UnitPowerPlan({0.3, 0.6, 0.9}).program(), -1);
+  EXPECT_EQ(UnitPowerPlan({1.0}).program(), -1);
+}
+
+// A compiled program and the interpreter give the same bits (the fixed-width path against whole rows).
+TEST(UnitPowerPlan, CompiledProgramEqualsTheInterpreter) {
+  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
+  std::vector<double> upper;
+  for (double a : lower) upper.push_back(1.0 / a);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.01, 1.0);
+  for (const auto& exponents : {upper, lower}) {
+    const UnitPowerPlan plan(exponents);
+    ASSERT_GE(plan.program(), 0);
+    constexpr int kWidth = kUnitPowerChunk;
+    std::vector<double> fixed(static_cast<size_t>(plan.NumRows() * kWidth)), whole(fixed.size());
+    for (int m = 0; m < kWidth; ++m) fixed[static_cast<size_t>(m)] = whole[static_cast<size_t>(m)] = u(rng);
+    RunUnitPowerPlan<double, StdBatchMath, kWidth>(plan, fixed.data(), kWidth);  // the program
+    RunUnitPowerPlan<double, StdBatchMath>(plan, whole.data(), kWidth);          // the interpreter
+    for (int q = 0; q < plan.NumOutputs(); ++q) {
+      for (int m = 0; m < kWidth; ++m) {
+        const size_t i = static_cast<size_t>(plan.output_row()[static_cast<size_t>(q)] * kWidth + m);
+        EXPECT_EQ(fixed[i], whole[i]) << "exponent " << exponents[static_cast<size_t>(q)];
+      }
+    }
+  }
+}
+
 // The vectorised double batches against the C library (dispatched to AVX2/AVX-512 where the CPU has them).
 TEST(BatchMath, LogAndExpWithinTwoUlp) {
   std::mt19937_64 rng(5);

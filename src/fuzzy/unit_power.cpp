@@ -43,6 +43,18 @@ UnitPowerPlan::UnitPowerPlan(const std::vector<double>& exponents) {
     }
   }
   for (double p : exponents) output_row_.push_back(row[static_cast<size_t>(Find(p))]);
+  const int num_other = static_cast<int>(ops_.size()) - num_exp_;
+  int index = 0;
+  for (const unit_power_program::Entry& program : unit_power_program::kPrograms) {
+    bool match = program.size == num_other;
+    for (int k = 0; match && k < num_other; ++k) {
+      const Op& a = ops_[static_cast<size_t>(num_exp_ + k)];
+      const Op& b = program.ops[k];
+      match = a.kind == b.kind && a.dest == b.dest && a.a == b.a && a.b == b.b;
+    }
+    if (match) program_ = index;
+    ++index;
+  }
   for (int k = 0; k < num_exp_; ++k) {
     series_.emplace_back(ops_[static_cast<size_t>(k)].exponent);
     series_usable_ = series_usable_ && ops_[static_cast<size_t>(k)].exponent <= UnitPowSeries::kMaxExponent;

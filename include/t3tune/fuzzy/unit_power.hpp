@@ -69,6 +69,8 @@ class UnitPowerPlan {
   // most UnitPowSeries::kMaxExponent (always so for the default levels).
   const std::vector<UnitPowSeries>& series() const { return series_; }
   bool SeriesUsable() const { return series_usable_; }
+  // Which compiled program (UnitPowerProgram below) the ops after the exp ops match, or -1 (the interpreter).
+  int program() const { return program_; }
   const std::vector<int>& output_row() const { return output_row_; }  // the row holding d^p_q
 
  private:
@@ -86,9 +88,52 @@ class UnitPowerPlan {
   std::vector<int> output_row_;
   std::vector<UnitPowSeries> series_;
   bool series_usable_ = true;
+  int program_ = -1;
   int num_exp_ = 0;
   bool use_log_ = false;
 };
+
+// Compiled programs for the plans of the default T3 levels (as Ceres compiles its Schur eliminator for common
+// block sizes): the ops after the exp ops, as the plan builds them for {0.2, 0.4, 0.5, 0.7, 0.8, 1} and their
+// inverses, run with every row at a compile-time offset, so that the compiler keeps the rows in registers
+// (measured: about 20 ns of a 150 ns T3 evaluation, against the interpreter in RunUnitPowerPlan). A plan uses
+// one only when its ops match exactly (UnitPowerPlan::program()); any other plan runs the interpreter, with the
+// same results.
+namespace unit_power_program {
+using Kind = UnitPowerPlan::Op::Kind;
+inline constexpr UnitPowerPlan::Op kDefaultUpper[] = {
+    {Kind::kSqrt, 3, 0, 0, 0.5},    {Kind::kSqrt, 4, 3, 0, 0.25},   {Kind::kProduct, 5, 0, 4, 1.25},
+    {Kind::kProduct, 6, 0, 0, 2.0}, {Kind::kProduct, 7, 3, 6, 2.5}, {Kind::kProduct, 8, 0, 6, 3.0},
+    {Kind::kProduct, 9, 6, 8, 5.0}};
+inline constexpr UnitPowerPlan::Op kDefaultLower[] = {{Kind::kProduct, 3, 2, 2, 0.4},
+                                                      {Kind::kSqrt, 4, 0, 0, 0.5},
+                                                      {Kind::kProduct, 5, 2, 4, 0.7},
+                                                      {Kind::kProduct, 6, 3, 3, 0.8}};
+struct Entry {
+  const UnitPowerPlan::Op* ops;
+  int size;
+};
+inline constexpr Entry kPrograms[] = {{kDefaultUpper, 7}, {kDefaultLower, 4}};
+
+// Op k of program `ops` and the rest, over rows of kWidth values.
+template <typename T, int kWidth, const UnitPowerPlan::Op* ops, int kSize, int k = 0>
+inline void Run(T* base) {
+  if constexpr (k < kSize) {
+    using std::sqrt;
+    constexpr UnitPowerPlan::Op op = ops[k];
+    const T* ra = base + op.a * kWidth;
+    const T* rb = base + op.b * kWidth;
+    T v[kWidth];
+    if constexpr (op.kind == Kind::kSqrt) {
+      for (int m = 0; m < kWidth; ++m) v[m] = sqrt(ra[m]);
+    } else {
+      for (int m = 0; m < kWidth; ++m) v[m] = ra[m] * rb[m];
+    }
+    for (int m = 0; m < kWidth; ++m) base[op.dest * kWidth + m] = v[m];
+    Run<T, kWidth, ops, kSize, k + 1>(base);
+  }
+}
+}  // namespace unit_power_program
 
 // Batches are padded to whole chunks of kUnitPowerChunk values (the vector kernels then run no scalar tail).
 constexpr int kUnitPowerChunk = 8;
@@ -178,6 +223,15 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
       }
     }
     Math::Exp(base + 2 * width, num_exp * width, base + 2 * width);  // the exp rows are consecutive
+  }
+  if constexpr (kWidth > 0) {
+    namespace program = unit_power_program;
+    static_assert(sizeof(program::kPrograms) / sizeof(program::kPrograms[0]) == 2, "one case per program");
+    switch (plan.program()) {
+      case 0: return program::Run<T, kWidth, program::kDefaultUpper, 7>(base);
+      case 1: return program::Run<T, kWidth, program::kDefaultLower, 4>(base);
+      default: break;
+    }
   }
   const int num_ops = static_cast<int>(plan.ops().size());
   for (int k = num_exp; k < num_ops; ++k) {
