@@ -278,7 +278,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
 
   // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| < w. Doubles
   //    store every MF and advance the slot count by the test (no data-dependent branch); the division by the
-  //    width waits for stage 2, where it is one vector operation per chunk.
+  //    width waits for stage 2, where it is one vector operation per chunk (except for T1 / T2, below).
   int* up_index = up.index.data();
   int* lo_index = lo.index.data();
   T* up_diff = up.diff.data();
@@ -287,6 +287,12 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   T* lo_width = lo.width.data();
   bool any_empty = n == 0, lower_empty = false;
   int nu = 0, nl = 0;
+  // A side whose only exponent is 1 (T1, T2) has its membership 1 - d right here: a scalar division per MF
+  // costs less than stage 2's round trip through the slot arrays (T1 about 10 % faster, same bits).
+  const bool direct_up = kPlain && kLevels == 1 && layout.upper_powers.IsIdentity();
+  const bool direct_lo = kPlain && kLevels == 1 && layout.lower_powers.IsIdentity();
+  T* up_value = up.value.data();
+  T* lo_value = lo.value.data();
   for (int i = 0; i < n; ++i) {
     if (!(x[i] == x[i])) {
       const T nan = T(std::numeric_limits<double>::quiet_NaN());
@@ -304,13 +310,21 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       T diff = abs(xi - c[j]);
       if constexpr (kPlain) {
         up_index[nu] = j;
-        up_diff[nu] = diff;
-        up_width[nu] = wu[j];
+        if (direct_up) {
+          up_value[nu] = T(1.0) - diff / wu[j];
+        } else {
+          up_diff[nu] = diff;
+          up_width[nu] = wu[j];
+        }
         nu += diff < wu[j];
         if (!tied) {
           lo_index[nl] = j;
-          lo_diff[nl] = diff;
-          lo_width[nl] = wl[j];
+          if (direct_lo) {
+            lo_value[nl] = T(1.0) - diff / wl[j];
+          } else {
+            lo_diff[nl] = diff;
+            lo_width[nl] = wl[j];
+          }
           nl += diff < wl[j];
         }
       } else {
@@ -414,8 +428,8 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   };
   const int total = std::max(up.total, use_lower ? lo.total : 0);
   for (int c = 0; c < total; c += kChunk) {
-    const bool in_up = c < up.total;
-    const bool in_lo = use_lower && c < lo.total;
+    const bool in_up = !direct_up && c < up.total;
+    const bool in_lo = !direct_lo && use_lower && c < lo.total;
     if (in_up) powers(up, layout.upper_powers, c, rows_up, keep_up);
     if (in_lo) powers(lo, layout.lower_powers, c, rows_lo, keep_lo);
     if (in_up) values(up, layout.upper_powers, c, rows_up, keep_up);
