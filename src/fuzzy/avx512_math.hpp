@@ -10,7 +10,7 @@
 //   (a product and its FMA residual), 2^f = exp(f ln2) by poly_math's Taylor series, (1 + t)^p by the binomial
 //   series, c_i^(-p) from a 16-entry table in two registers (vpermt2pd), 2^k by vscalefpd (no overflow or
 //   lost subnormals). d == 1 gives exactly 1 (membership exactly 0 at a support end).
-// Accuracy: within 8 ulp of pow() over (0, 1] for 0 < p <= 2 (tests/membership_test.cpp checks 1e-14).
+// Accuracy: within 8 ulp of pow() over (0, 1] for 0 < p <= 2 (tests/membership_test.cpp holds it to 2e-15).
 #pragma once
 
 #include <immintrin.h>
@@ -63,8 +63,8 @@ T3TUNE_AVX512 __m512d PowSeries(__m512d d, const UnitPowSeries& s) {
   const V8 f_ln2 = f * 0.6931471805599453;
   V8 two_f;
   ExpTaylor(f_ln2, &two_f);
-  const V8 mantissa_part = (series * (V8)scale) * two_f;
-  const __m512d r = _mm512_mask_scalef_pd(k, kAll, (__m512d)mantissa_part, k);
+  const V8 all_but_2k = (series * (V8)scale) * two_f;
+  const __m512d r = _mm512_mask_scalef_pd(k, kAll, (__m512d)all_but_2k, k);
   return _mm512_mask_mov_pd(r, _mm512_cmp_pd_mask(d, _mm512_set1_pd(1.0), _CMP_EQ_OQ), _mm512_set1_pd(1.0));
 }
 
@@ -74,7 +74,8 @@ struct Avx512BatchMath : PolyBatchMath {
   // out[m] = d[m]^s.p for m < count (a multiple of kUnitPowerChunk); in == out allowed.
   // Not always_inline: RunUnitPowerPlan is not compiled for AVX-512 on its own; the evaluator's `flatten`
   // inlines it there.
-  __attribute__((target("arch=x86-64-v4"))) static void Pow(const double* d, int count, const UnitPowSeries& s, double* out) {
+  __attribute__((target("arch=x86-64-v4"))) static void Pow(const double* d, int count, const UnitPowSeries& s,
+                                                             double* out) {
     for (int m = 0; m < count; m += kUnitPowerChunk) _mm512_storeu_pd(out + m, PowSeries(_mm512_loadu_pd(d + m), s));
   }
 };

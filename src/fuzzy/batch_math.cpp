@@ -1,6 +1,7 @@
 // The public double batches BatchLog / BatchExp / BatchPowSeries (unit_power.hpp): the vectorised kernels of
 // poly_math.hpp compiled for AVX2 + FMA (x86-64-v3) and AVX-512 (x86-64-v4), and avx512_math.hpp's direct
-// power for AVX-512, by GCC function multiversioning, chosen at load time; the C library elsewhere. (The evaluator inlines the same kernels, see fls_evaluator.cpp.)
+// power for AVX-512, by GCC function multiversioning, chosen at load time; the C library elsewhere. (The
+// evaluator inlines the same kernels, see fls_evaluator.cpp.)
 #include <cmath>
 
 #include "avx512_math.hpp"

@@ -69,7 +69,7 @@ class UnitPowerPlan {
   // most UnitPowSeries::kMaxExponent (always so for the default levels).
   const std::vector<UnitPowSeries>& series() const { return series_; }
   bool SeriesUsable() const { return series_usable_; }
-  // Which compiled program (UnitPowerProgram below) the ops after the exp ops match, or -1 (the interpreter).
+  // Which compiled program (unit_power_program below) the ops after the exp ops match, or -1 (the interpreter).
   int program() const { return program_; }
   const std::vector<int>& output_row() const { return output_row_; }  // the row holding d^p_q
 
@@ -109,11 +109,15 @@ inline constexpr UnitPowerPlan::Op kDefaultLower[] = {{Kind::kProduct, 3, 2, 2, 
                                                       {Kind::kSqrt, 4, 0, 0, 0.5},
                                                       {Kind::kProduct, 5, 2, 4, 0.7},
                                                       {Kind::kProduct, 6, 3, 3, 0.8}};
+template <int kSize>
+constexpr int Size(const UnitPowerPlan::Op (&)[kSize]) {
+  return kSize;
+}
 struct Entry {
   const UnitPowerPlan::Op* ops;
   int size;
 };
-inline constexpr Entry kPrograms[] = {{kDefaultUpper, 7}, {kDefaultLower, 4}};
+inline constexpr Entry kPrograms[] = {{kDefaultUpper, Size(kDefaultUpper)}, {kDefaultLower, Size(kDefaultLower)}};
 
 // Op k of program `ops` and the rest, over rows of kWidth values.
 template <typename T, int kWidth, const UnitPowerPlan::Op* ops, int kSize, int k = 0>
@@ -141,7 +145,7 @@ inline int PaddedCount(int count) { return (count + kUnitPowerChunk - 1) / kUnit
 
 // log and exp over a batch of PaddedCount(count) values (in == out allowed; the padding is overwritten).
 // StdBatchMath is the policy UnitPowers uses by default: the C library, or ceres' Jet functions by ADL.
-// A policy with kDirectPow also has Pow(d, series, out): d^p over one chunk without log and exp.
+// A policy with kDirectPow also has Pow(d, count, series, out): d^series.p without log and exp.
 struct StdBatchMath {
   static constexpr bool kDirectPow = false;
   template <typename T>
@@ -205,7 +209,9 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
   if constexpr (Math::kDirectPow) direct = plan.SeriesUsable();
   if (num_exp > 0 && direct) {
     if constexpr (Math::kDirectPow) {
-      for (int k = 0; k < num_exp; ++k) Math::Pow(base, width, plan.series()[static_cast<size_t>(k)], base + (2 + k) * width);
+      for (int k = 0; k < num_exp; ++k) {
+        Math::Pow(base, width, plan.series()[static_cast<size_t>(k)], base + (2 + k) * width);
+      }
     }
   } else if (num_exp > 0) {
     const T* safe = base;
@@ -228,8 +234,8 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
     namespace program = unit_power_program;
     static_assert(sizeof(program::kPrograms) / sizeof(program::kPrograms[0]) == 2, "one case per program");
     switch (plan.program()) {
-      case 0: return program::Run<T, kWidth, program::kDefaultUpper, 7>(base);
-      case 1: return program::Run<T, kWidth, program::kDefaultLower, 4>(base);
+      case 0: return program::Run<T, kWidth, program::kDefaultUpper, program::Size(program::kDefaultUpper)>(base);
+      case 1: return program::Run<T, kWidth, program::kDefaultLower, program::Size(program::kDefaultLower)>(base);
       default: break;
     }
   }
