@@ -108,6 +108,14 @@ TEST(Membership, FootprintNestsAcrossLevels) {
   }
 }
 
+// The default T3 levels' exponents: a for the lower footprint, 1/a for the upper one.
+std::vector<double> DefaultLowerExponents() { return {0.2, 0.4, 0.5, 0.7, 0.8, 1.0}; }
+std::vector<double> DefaultUpperExponents() {
+  std::vector<double> upper;
+  for (double a : DefaultLowerExponents()) upper.push_back(1.0 / a);
+  return upper;
+}
+
 // The plan's routes (products, square roots, exp/log) against std::pow.
 TEST(UnitPower, MatchesPowAcrossExponentsAndScales) {
   const std::vector<double> exponents = {0.05, 0.2, 0.25, 0.3,  0.4, 0.5,       0.7, 0.75, 0.8,
@@ -161,9 +169,8 @@ TEST(UnitPower, JetDerivativeIsPTimesDToPMinusOne) {
 
 // The default T3 levels cost one log and at most two exps per distance and side: the point of the plan.
 TEST(UnitPower, PlanReusesPowers) {
-  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
-  std::vector<double> upper;
-  for (double a : lower) upper.push_back(1.0 / a);
+  const std::vector<double> lower = DefaultLowerExponents();
+  const std::vector<double> upper = DefaultUpperExponents();
   EXPECT_LE(UnitPowerPlan(lower).NumExp(), 2);
   EXPECT_LE(UnitPowerPlan(upper).NumExp(), 2);
   EXPECT_TRUE(UnitPowerPlan({1.0}).IsIdentity());
@@ -196,9 +203,8 @@ TEST(UnitPowSeries, DirectPowerMatchesPow) {
 
 // The default levels' exp ops (0.2 and 1/0.7) can take the direct route; an exponent above 2 cannot.
 TEST(UnitPowSeries, UsableOnlyUpToTheSeriesBound) {
-  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
-  std::vector<double> upper;
-  for (double a : lower) upper.push_back(1.0 / a);
+  const std::vector<double> lower = DefaultLowerExponents();
+  const std::vector<double> upper = DefaultUpperExponents();
   EXPECT_TRUE(UnitPowerPlan(lower).SeriesUsable());
   EXPECT_TRUE(UnitPowerPlan(upper).SeriesUsable());
   EXPECT_FALSE(UnitPowerPlan({0.3, 1.0 / 0.3}).SeriesUsable());
@@ -208,9 +214,8 @@ TEST(UnitPowSeries, UsableOnlyUpToTheSeriesBound) {
 // The default levels' plans run as compiled programs (a change to the plan builder that loses the match
 // would silently cost the evaluator ~20 ns); other plans run the interpreter.
 TEST(UnitPowerPlan, DefaultLevelsMatchTheCompiledPrograms) {
-  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
-  std::vector<double> upper;
-  for (double a : lower) upper.push_back(1.0 / a);
+  const std::vector<double> lower = DefaultLowerExponents();
+  const std::vector<double> upper = DefaultUpperExponents();
   EXPECT_EQ(UnitPowerPlan(upper).program(), 0);
   EXPECT_EQ(UnitPowerPlan(lower).program(), 1);
   EXPECT_EQ(UnitPowerPlan({0.3, 0.6, 0.9}).program(), -1);
@@ -219,9 +224,8 @@ TEST(UnitPowerPlan, DefaultLevelsMatchTheCompiledPrograms) {
 
 // A compiled program and the interpreter give the same bits (the fixed-width path against whole rows).
 TEST(UnitPowerPlan, CompiledProgramEqualsTheInterpreter) {
-  const std::vector<double> lower = {0.2, 0.4, 0.5, 0.7, 0.8, 1.0};
-  std::vector<double> upper;
-  for (double a : lower) upper.push_back(1.0 / a);
+  const std::vector<double> lower = DefaultLowerExponents();
+  const std::vector<double> upper = DefaultUpperExponents();
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(0.01, 1.0);
   for (const auto& exponents : {upper, lower}) {
