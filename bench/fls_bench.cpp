@@ -1,5 +1,5 @@
 // Nanoseconds per FLS evaluation (issue 2): T1, T2, T3 (K = 3) on a 2-input 5x5 and a 3-input 5x5x5 grid,
-// the regressor, a plain generic loop (every MF, every rule, std::pow) and, when Debian's libfuzzylite-dev is
+// the regressor, T1 / T2 on two inputs forced through the general kernel, a plain generic loop (every MF, every rule, std::pow) and, when Debian's libfuzzylite-dev is
 // present, a fuzzylite Takagi-Sugeno engine of the T1 grid. All baselines run in the same process on the same
 // points; the table at the end prints the ratios.
 //
@@ -207,6 +207,18 @@ void BM_EvaluatorRegressor(benchmark::State& state, FlsType type, int num_inputs
   });
 }
 
+// The same evaluation forced through the general kernel (what evaluate/t1 and t2 on two inputs cost without
+// the dense AVX-512 kernel): the baseline of that special case, same bits.
+void BM_GeneralKernel(benchmark::State& state, FlsType type, int num_inputs) {
+  const FlsModel m = BenchModel(type, num_inputs);
+  const FlsLayout layout(m);
+  const FlsFlatParameters p(m);
+  FlsWorkspace<double> ws(layout);
+  RunOverPoints(state, num_inputs, [&](const double* x) {
+    return fls_internal::EvaluateFlsGeneralKernel(layout, p.View(), x, &ws);
+  });
+}
+
 void BM_GenericLoop(benchmark::State& state, FlsType type, int num_inputs) {
   const FlsModel m = BenchModel(type, num_inputs);
   GenericLoop loop(m);
@@ -267,7 +279,7 @@ void PrintRatios(const std::map<std::string, double>& ns) {
     }
     for (const char* t : {"t1", "t2", "t3"}) {
       const double generic = find(std::string("generic_loop/") + t + "/" + grid);
-      for (const char* kind : {"evaluate", "evaluate+regressor"}) {
+      for (const char* kind : {"evaluate", "evaluate+regressor", "general_kernel"}) {
         const std::string name = std::string(kind) + "/" + t + "/" + grid;
         const double v = find(name);
         if (v == 0.0) continue;
@@ -291,6 +303,7 @@ void RegisterAll() {
       add("evaluate" + suffix, BM_Evaluator, type, n);
       add("evaluate+regressor" + suffix, BM_EvaluatorRegressor, type, n);
       add("generic_loop" + suffix, BM_GenericLoop, type, n);
+      if (n == 2 && type != FlsType::kT3) add("general_kernel" + suffix, BM_GeneralKernel, type, n);
     }
 #ifdef T3TUNE_HAVE_FUZZYLITE
     add("fuzzylite/t1/" + grid, BM_Fuzzylite, FlsType::kT1, n);

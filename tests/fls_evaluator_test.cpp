@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -289,6 +290,64 @@ TEST(FlsEvaluator, DoubleOverloadMatchesTheGenericTemplate) {
     EXPECT_NEAR(EvaluateFls(layout, p.View(), x.data(), &ws1), EvaluateFls<double>(layout, p.View(), x.data(), &ws2),
                 1e-15);
   }
+}
+
+// On AVX-512, T1 / T2 on two inputs of at most 8 MFs run a dense kernel (src/fuzzy/avx512_triangle_grid.hpp)
+// that must give the general kernel's bits: y, both regressor halves and the counters, on grids up to 8 x 8,
+// unsorted centres, gaps (zero denominators), empty lower supports, points on centres and support ends, NaN.
+TEST(FlsEvaluator, DenseTwoInputKernelGivesTheGeneralKernelsBits) {
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl")) {
+    GTEST_SKIP() << "no AVX-512: EvaluateFls is the general kernel itself";
+  }
+  std::mt19937_64 rng(10);
+  std::uniform_int_distribution<int> pick(0, 99);
+  int compared = 0;
+  std::int64_t zero_denominators = 0;
+  for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
+    for (const std::vector<int>& mfs : {std::vector<int>{5, 5}, {3, 7}, {8, 8}, {1, 5}, {2, 2}}) {
+      for (double narrow : {1.0, 0.3}) {  // 0.3: supports with gaps
+        FlsModel m = RandomModel(type, mfs, {{1.0, 1.0}}, &rng);
+        for (FlsInput& in : m.inputs) {
+          for (double& w : in.upper_widths) w *= narrow;
+          for (double& w : in.lower_widths) w *= narrow;
+        }
+        const FlsLayout layout(m);
+        const FlsFlatParameters p(m);
+        FlsWorkspace<double> ws_dense(layout), ws_general(layout);
+        FlsRegressor<double> reg_dense(layout), reg_general(layout);
+        std::vector<std::vector<double>> pts = RandomPoints(2, 400, &rng);
+        for (auto& x : pts) {
+          for (int i = 0; i < 2; ++i) {
+            const FlsInput& in = m.inputs[static_cast<size_t>(i)];
+            const size_t j = static_cast<size_t>(pick(rng) % in.NumMfs());
+            const int r = pick(rng);
+            if (r < 10) x[i] = in.centres[j];
+            if (r >= 10 && r < 15) x[i] = in.centres[j] + in.upper_widths[j];
+            if (r >= 15 && r < 20) x[i] = in.centres[j] - in.lower_widths[j];
+            if (r >= 20 && r < 25) x[i] = std::nextafter(in.centres[j] + in.upper_widths[j], 0.0);
+          }
+        }
+        pts.push_back({std::numeric_limits<double>::quiet_NaN(), 0.0});
+        for (size_t k = 0; k < pts.size(); ++k) {
+          FlsRegressor<double>* rd = k % 2 == 0 ? &reg_dense : nullptr;
+          FlsRegressor<double>* rg = k % 2 == 0 ? &reg_general : nullptr;
+          const double yd = EvaluateFls(layout, p.View(), pts[k].data(), &ws_dense, rd);
+          const double yg = fls_internal::EvaluateFlsGeneralKernel(layout, p.View(), pts[k].data(), &ws_general, rg);
+          ASSERT_EQ(std::memcmp(&yd, &yg, sizeof yd), 0) << yd << " vs " << yg << " at point " << k;
+          if (rd != nullptr) {
+            ASSERT_EQ(std::memcmp(rd->upper.data(), rg->upper.data(), rd->upper.size() * sizeof(double)), 0);
+            ASSERT_EQ(std::memcmp(rd->lower.data(), rg->lower.data(), rd->lower.size() * sizeof(double)), 0);
+          }
+          ++compared;
+        }
+        EXPECT_EQ(ws_dense.zero_denominators, ws_general.zero_denominators);
+        EXPECT_EQ(ws_dense.evaluations, ws_general.evaluations);
+        zero_denominators += ws_dense.zero_denominators;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 5 * 2 * 401);
+  EXPECT_GT(zero_denominators, 100);  // the gapped grids were met
 }
 
 // --- Derivatives: Jets against central finite differences. ---

@@ -1,12 +1,14 @@
 // The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double and compiled
 // three times (GCC function multiversioning, chosen once at load time by the CPU): plain x86-64 with the C
 // library's log/exp, AVX2 + FMA with the vectorised kernels of poly_math.hpp, AVX-512 with those and the
-// direct powers of avx512_math.hpp. `flatten` inlines
+// direct powers of avx512_math.hpp, and there T1 / T2 on two inputs take the dense kernel of
+// avx512_triangle_grid.hpp (same bits as the general one). `flatten` inlines
 // the whole kernel into each version, so every loop in it is compiled for the same vector width (mixing
 // widths between a writer and the next reader made stores fail to forward and cost more than the work).
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
 #include "avx512_math.hpp"
+#include "avx512_triangle_grid.hpp"
 #include "poly_math.hpp"
 
 namespace t3tune {
@@ -17,26 +19,29 @@ namespace {
 __attribute__((target("default"), flatten)) double EvaluateDouble(const FlsLayout& layout,
                                                                   const FlsParameters<double>& p, const double* x,
                                                                   FlsWorkspace<double>* ws,
-                                                                  FlsRegressor<double>* regressor) {
+                                                                  FlsRegressor<double>* regressor, bool) {
   return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
 }
 __attribute__((target("arch=x86-64-v3"), flatten)) double EvaluateDouble(const FlsLayout& layout,
                                                                          const FlsParameters<double>& p,
                                                                          const double* x, FlsWorkspace<double>* ws,
-                                                                         FlsRegressor<double>* regressor) {
+                                                                         FlsRegressor<double>* regressor, bool) {
   return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
 }
 __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const FlsLayout& layout,
                                                                          const FlsParameters<double>& p,
                                                                          const double* x, FlsWorkspace<double>* ws,
-                                                                         FlsRegressor<double>* regressor) {
+                                                                         FlsRegressor<double>* regressor,
+                                                                         bool general_only) {
+  if (!general_only && fls_internal::IsTriangleGrid2(layout))
+    return fls_internal::EvaluateTriangleGrid2(layout, p, x, ws, regressor);
   return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 
 #else
 
 double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
-                      FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
+                      FlsWorkspace<double>* ws, FlsRegressor<double>* regressor, bool) {
   return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
 }
 
@@ -46,7 +51,13 @@ double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, c
 
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
-  return EvaluateDouble(layout, p, x, ws, regressor);
+  return EvaluateDouble(layout, p, x, ws, regressor, false);
+}
+
+double fls_internal::EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p,
+                                              const double* x, FlsWorkspace<double>* ws,
+                                              FlsRegressor<double>* regressor) {
+  return EvaluateDouble(layout, p, x, ws, regressor, true);
 }
 
 FlsFlatParameters::FlsFlatParameters(const FlsModel& model) {

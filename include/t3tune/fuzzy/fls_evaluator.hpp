@@ -19,6 +19,7 @@
 // formula reduces to sum Ubar wbar / sum Ubar. One kernel (EvaluateKernel) does all of it for any scalar; for
 // double it is instantiated with the level count fixed (1, 2, 4 or 8 lanes, padded with zero memberships) and
 // compiled for AVX2 / AVX-512 with vectorised log and exp (fls_evaluator.cpp); Jets use the general kernel.
+// On AVX-512, T1 / T2 on two inputs of at most 8 MFs each take a dense kernel instead (same bits).
 // docs/evaluator.md has the measured costs.
 //
 // Conventions:
@@ -611,6 +612,14 @@ T EvaluateFls(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, Fl
 // fls_evaluator.cpp for AVX2 / AVX-512 where the CPU has them, with vectorised log and exp.
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor = nullptr);
+
+namespace fls_internal {
+// The double overload without its special case (on AVX-512, T1 / T2 on two inputs of at most 8 MFs each take
+// the dense kernel of src/fuzzy/avx512_triangle_grid.hpp): the same result by the general kernel, for tests
+// and benchmarks to compare against.
+double EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
+                                FlsWorkspace<double>* ws, FlsRegressor<double>* regressor = nullptr);
+}  // namespace fls_internal
 
 // Convenience for double evaluation of one model: owns the layout, flat parameters and a workspace.
 // Not thread-safe; make one per thread (the model itself is shared read-only).
