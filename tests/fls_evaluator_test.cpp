@@ -154,7 +154,8 @@ TEST(FlsEvaluator, T2AndT3MatchTheSpecFormula) {
   };
   for (const auto& slices : slice_sets) {
     const FlsType type = slices.size() == 1 && slices[0].lower_level == 1.0 ? FlsType::kT2 : FlsType::kT3;
-    for (const std::vector<int>& mfs : {std::vector<int>{5, 5}, {3, 4, 2}, {6}}) {
+    // {8, 8}: often more than 8 active MFs on the two inputs together (two rows of slots on AVX-512).
+    for (const std::vector<int>& mfs : {std::vector<int>{5, 5}, {3, 4, 2}, {6}, {8, 8}, {2, 7}}) {
       const FlsModel m = RandomModel(type, mfs, slices, &rng);
       FlsEvaluator eval(m);
       for (const auto& x : RandomPoints(m.NumInputs(), 200, &rng)) {

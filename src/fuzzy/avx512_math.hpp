@@ -68,6 +68,25 @@ T3TUNE_AVX512 __m512d PowSeries(__m512d d, const UnitPowSeries& s) {
   return _mm512_mask_mov_pd(r, _mm512_cmp_pd_mask(d, _mm512_set1_pd(1.0), _CMP_EQ_OQ), _mm512_set1_pd(1.0));
 }
 
+// The distances |x - c_j| and widths w_j of one input's MFs j < count (lanes beyond: distance 0, width 1); returns
+// the lanes whose support contains x, |x - c_j| < w_j. Shared by the evaluator's AVX-512 stage 1 and the dense
+// T1 / T2 kernel (avx512_triangle_grid.hpp).
+T3TUNE_AVX512 __mmask8 SupportDistances(double x, const double* c, const double* w, int count, __m512d* d,
+                                        __m512d* width) {
+  const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1);
+  *width = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, w);
+  *d = _mm512_abs_pd(_mm512_sub_pd(_mm512_set1_pd(x), _mm512_maskz_loadu_pd(lanes, c)));
+  return _mm512_mask_cmp_pd_mask(lanes, *d, *width, _CMP_LT_OQ);
+}
+
+// 8 int32 lanes sign-extended to 8 int64 lanes. (The intrinsics' unmasked form starts from an undefined
+// register that GCC 12 reports as maybe-uninitialised; the masked form with every lane on costs ~5 ns of T3.)
+T3TUNE_AVX512 __m512i Widen(__m256i v) {
+  typedef int V8si __attribute__((vector_size(32)));
+  typedef long long V8di __attribute__((vector_size(64)));
+  return (__m512i)__builtin_convertvector((V8si)v, V8di);
+}
+
 // PolyBatchMath plus the direct power (UnitPowers' kDirectPow policy).
 struct Avx512BatchMath : PolyBatchMath {
   static constexpr bool kDirectPow = true;
@@ -77,6 +96,44 @@ struct Avx512BatchMath : PolyBatchMath {
   __attribute__((target("arch=x86-64-v4"))) static void Pow(const double* d, int count, const UnitPowSeries& s,
                                                              double* out) {
     for (int m = 0; m < count; m += kUnitPowerChunk) _mm512_storeu_pd(out + m, PowSeries(_mm512_loadu_pd(d + m), s));
+  }
+  // The evaluator's stage 1 for one footprint side of two inputs with at most 8 MFs each (EvaluateKernel uses
+  // it when the policy has it): the MFs with |x_i - c| < w of both inputs, compacted in registers (input 0's
+  // first, each in MF order) and stored as whole 8-lane rows, the width stage 2 loads them in (scalar stores
+  // under a vector load do not forward; 12 % of a T3 evaluation). x: the clamped inputs; c, w: both inputs'
+  // centres and widths; diff[s] = |x_i - c_j|, width[s] = w_j, index[s] = j, padding lanes diff 0, width 1;
+  // count[i] = input i's active MFs. diff, width and index need room for 16 values.
+  __attribute__((target("arch=x86-64-v4"))) static void CompactTwoInputs(const double* x, const double* c,
+                                                                          const double* w, const int* mfs,
+                                                                          double* diff, double* width, int* index,
+                                                                          int* count) {
+    const __m512d one = _mm512_set1_pd(1.0);
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m512d d[2], wc[2];
+    __m256i j[2];
+    for (int i = 0; i < 2; ++i) {
+      const int off = i == 0 ? 0 : mfs[0];
+      __m512d dv, wv;
+      const __mmask8 active = SupportDistances(x[i], c + off, w + off, mfs[i], &dv, &wv);
+      d[i] = _mm512_maskz_compress_pd(active, dv);
+      wc[i] = _mm512_mask_compress_pd(one, active, wv);
+      j[i] = _mm256_maskz_compress_epi32(active, iota);
+      count[i] = __builtin_popcount(active);
+    }
+    // Lane k of the first row: input 0's k-th active MF for k < count[0], else input 1's (k - count[0])-th.
+    const __m256i from1 = _mm256_add_epi32(iota, _mm256_set1_epi32(8 - count[0]));
+    const __mmask8 from0 = _mm256_cmplt_epi32_mask(iota, _mm256_set1_epi32(count[0]));
+    const __m256i pick = _mm256_mask_blend_epi32(from0, from1, iota);
+    const __m512i pick64 = Widen(pick);
+    _mm512_storeu_pd(diff, _mm512_permutex2var_pd(d[0], pick64, d[1]));
+    _mm512_storeu_pd(width, _mm512_permutex2var_pd(wc[0], pick64, wc[1]));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(index), _mm256_permutex2var_epi32(j[0], pick, j[1]));
+    if (count[0] + count[1] > 8) {  // the rest of input 1's: its lanes 8 - count[0] onwards
+      const __m512i rest = Widen(from1);
+      _mm512_storeu_pd(diff + 8, _mm512_permutex2var_pd(d[1], rest, d[1]));
+      _mm512_storeu_pd(width + 8, _mm512_permutex2var_pd(wc[1], rest, wc[1]));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(index + 8), _mm256_permutexvar_epi32(from1, j[1]));
+    }
   }
 };
 

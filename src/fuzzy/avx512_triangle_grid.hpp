@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "avx512_math.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
 namespace t3tune {
@@ -28,13 +29,10 @@ inline bool IsTriangleGrid2(const FlsLayout& layout) {
 
 // One side of the footprint at one clamped input: m[j] = 1 - |x - c_j| / w_j where |x - c_j| < w_j, else 0
 // (lanes j >= count: 0). Returns the active lanes.
-T3TUNE_AVX512 __mmask8 TriangleMemberships(double x, const double* c, const double* w, __mmask8 lanes,
-                                           __m512d* m) {
-  const __m512d cv = _mm512_maskz_loadu_pd(lanes, c);
-  const __m512d wv = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, w);
-  const __m512d d = _mm512_abs_pd(_mm512_sub_pd(_mm512_set1_pd(x), cv));
-  const __mmask8 active = _mm512_mask_cmp_pd_mask(lanes, d, wv, _CMP_LT_OQ);
-  *m = _mm512_maskz_sub_pd(active, _mm512_set1_pd(1.0), _mm512_div_pd(d, wv));
+T3TUNE_AVX512 __mmask8 TriangleMemberships(double x, const double* c, const double* w, int count, __m512d* m) {
+  __m512d d, width;
+  const __mmask8 active = poly_math::SupportDistances(x, c, w, count, &d, &width);
+  *m = _mm512_maskz_sub_pd(active, _mm512_set1_pd(1.0), _mm512_div_pd(d, width));
   return active;
 }
 
@@ -109,8 +107,8 @@ __attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateTriang
   const double* c1 = p.centres + n0;
   const double x0 = ClampToCentres(x[0], p.centres, n0), x1 = ClampToCentres(x[1], c1, n1);
   __m512d up0, up1, lo0 = _mm512_setzero_pd(), lo1 = _mm512_setzero_pd();
-  const __mmask8 active_up0 = TriangleMemberships(x0, p.centres, p.upper_widths, lanes0, &up0);
-  const __mmask8 active_up1 = TriangleMemberships(x1, c1, p.upper_widths + n0, lanes1, &up1);
+  const __mmask8 active_up0 = TriangleMemberships(x0, p.centres, p.upper_widths, n0, &up0);
+  const __mmask8 active_up1 = TriangleMemberships(x1, c1, p.upper_widths + n0, n1, &up1);
   if (active_up0 == 0 || active_up1 == 0) {
     ++ws->zero_denominators;
     fill_regressor(0.0);
@@ -118,8 +116,8 @@ __attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateTriang
   }
   bool use_lower = false;
   if (!tied) {
-    const __mmask8 active_lo0 = TriangleMemberships(x0, p.centres, p.lower_widths, lanes0, &lo0);
-    const __mmask8 active_lo1 = TriangleMemberships(x1, c1, p.lower_widths + n0, lanes1, &lo1);
+    const __mmask8 active_lo0 = TriangleMemberships(x0, p.centres, p.lower_widths, n0, &lo0);
+    const __mmask8 active_lo1 = TriangleMemberships(x1, c1, p.lower_widths + n0, n1, &lo1);
     use_lower = active_lo0 != 0 && active_lo1 != 0;  // else every lower firing is 0
   }
   const double up_sum0 = SumInOrder(up0, n0), up_sum1 = SumInOrder(up1, n1);

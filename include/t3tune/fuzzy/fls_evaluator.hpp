@@ -90,11 +90,12 @@ struct ActiveSide {
   int total = 0;                  // slots in use
 
   void Resize(int n, int num_mfs, int nq) {
+    const size_t slots = static_cast<size_t>(std::max(PaddedCount(num_mfs), 2 * kUnitPowerChunk));
     first.assign(static_cast<size_t>(n), 0);
     count.assign(static_cast<size_t>(n), 0);
-    index.assign(static_cast<size_t>(num_mfs), 0);
-    diff.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(0.0));  // chunks read whole (finite padding)
-    width.assign(static_cast<size_t>(PaddedCount(num_mfs)), T(1.0));
+    index.assign(slots, 0);
+    diff.assign(slots, T(0.0));
+    width.assign(slots, T(1.0));
     value.assign(static_cast<size_t>(PaddedCount(num_mfs) * nq), T(0.0));  // whole chunks (TransposeChunk)
     sum.assign(static_cast<size_t>(n * nq), T(0.0));
     numerator.assign(static_cast<size_t>(nq), T(0.0));
@@ -104,6 +105,13 @@ struct ActiveSide {
 template <typename T, int kLevels, typename Math>
 T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
                  FlsRegressor<T>* regressor);
+
+// Whether a batch policy has CompactTwoInputs(x, c, w, mfs, diff, width, index, count): stage 1 for one
+// footprint side of two inputs with at most kUnitPowerChunk MFs each, in registers (avx512_math.hpp).
+template <typename Math, typename = void>
+struct HasTwoInputCompaction : std::false_type {};
+template <typename Math>
+struct HasTwoInputCompaction<Math, std::void_t<decltype(&Math::CompactTwoInputs)>> : std::true_type {};
 
 // Slots whose powers are computed together: a whole vector batch for doubles, one at a time for Jets (their
 // derivative vectors make a wide chunk a large copy for nothing).
@@ -300,6 +308,29 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       fill_regressor(nan);
       return nan;
     }
+  }
+  // Two small inputs on AVX-512: the compaction in registers, rows stored whole (same slots as the loop below).
+  bool compacted = false;
+  if constexpr (kPlain && HasTwoInputCompaction<Math>::value) {
+    if (n == 2 && !direct_up && !direct_lo && std::max(layout.mfs[0], layout.mfs[1]) <= kUnitPowerChunk) {
+      const int* mfs = layout.mfs.data();
+      const T xi[2] = {ClampToCentres(x[0], p.centres, mfs[0]), ClampToCentres(x[1], p.centres + mfs[0], mfs[1])};
+      Math::CompactTwoInputs(xi, p.centres, p.upper_widths, mfs, up_diff, up_width, up_index, up.count.data());
+      if (!tied) {
+        Math::CompactTwoInputs(xi, p.centres, p.lower_widths, mfs, lo_diff, lo_width, lo_index, lo.count.data());
+      }
+      for (int i = 0; i < 2; ++i) {
+        up.first[static_cast<size_t>(i)] = nu;
+        nu += up.count[static_cast<size_t>(i)];
+        any_empty = any_empty || up.count[static_cast<size_t>(i)] == 0;
+        lo.first[static_cast<size_t>(i)] = nl;
+        nl += lo.count[static_cast<size_t>(i)];
+        lower_empty = lower_empty || lo.count[static_cast<size_t>(i)] == 0;
+      }
+      compacted = true;
+    }
+  }
+  for (int i = 0; i < n && !compacted; ++i) {
     const int off = layout.mf_offset[static_cast<size_t>(i)];
     const int count = layout.mfs[static_cast<size_t>(i)];
     const T* c = p.centres + off;
