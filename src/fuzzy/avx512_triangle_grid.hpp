@@ -11,6 +11,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "avx512_math.hpp"
@@ -21,10 +22,12 @@ namespace fls_internal {
 
 #define T3TUNE_AVX512 __attribute__((target("arch=x86-64-v4"), always_inline)) inline
 
+constexpr int kTriangleGridLanes = 8;  // MFs per input: one __m512d
+
 // Whether EvaluateTriangleGrid2 covers the layout.
 inline bool IsTriangleGrid2(const FlsLayout& layout) {
-  return layout.NumInputs() == 2 && layout.mfs[0] <= 8 && layout.mfs[1] <= 8 && layout.upper_powers.IsIdentity() &&
-         layout.lower_powers.IsIdentity();
+  return layout.NumInputs() == 2 && std::max(layout.mfs[0], layout.mfs[1]) <= kTriangleGridLanes &&
+         layout.upper_powers.IsIdentity() && layout.lower_powers.IsIdentity();
 }
 
 // One side of the footprint at one clamped input: m[j] = 1 - |x - c_j| / w_j where |x - c_j| < w_j, else 0
@@ -38,7 +41,7 @@ T3TUNE_AVX512 __mmask8 TriangleMemberships(double x, const double* c, const doub
 
 // Lanes 0 .. count - 1 of v added left to right from 0 (the general kernel's order).
 T3TUNE_AVX512 double SumInOrder(__m512d v, int count) {
-  alignas(64) double a[8];
+  alignas(64) double a[kTriangleGridLanes];
   _mm512_store_pd(a, v);
   double s = 0.0;
   for (int j = 0; j < count; ++j) s += a[j];
@@ -56,7 +59,7 @@ T3TUNE_AVX512 double AddRoundedProduct(double a, double b, double c) {
 T3TUNE_AVX512 double TriangleNumerator(__m512d m0, __m512d m1, const double* rules, int n0, int n1,
                                        __mmask8 lanes0) {
   const __m256i row_start = _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(n1));
-  alignas(64) double m1a[8];
+  alignas(64) double m1a[kTriangleGridLanes];
   _mm512_store_pd(m1a, m1);
   __m512d t = _mm512_setzero_pd();
   for (int j1 = 0; j1 < n1; ++j1) {
@@ -64,7 +67,7 @@ T3TUNE_AVX512 double TriangleNumerator(__m512d m0, __m512d m1, const double* rul
                                                     _mm256_add_epi32(row_start, _mm256_set1_epi32(j1)), rules, 8);
     t = _mm512_fmadd_pd(_mm512_set1_pd(m1a[j1]), column, t);
   }
-  alignas(64) double m0a[8], ta[8];
+  alignas(64) double m0a[kTriangleGridLanes], ta[kTriangleGridLanes];
   _mm512_store_pd(m0a, m0);
   _mm512_store_pd(ta, t);
   double acc = 0.0;
@@ -75,7 +78,7 @@ T3TUNE_AVX512 double TriangleNumerator(__m512d m0, __m512d m1, const double* rul
 // out[j0 * n1 + j1] = (gain * m0[j0]) * m1[j1] for the whole grid.
 T3TUNE_AVX512 void TriangleRegressor(double gain, __m512d m0, __m512d m1, int n0, int n1, __mmask8 lanes1,
                                      double* out) {
-  alignas(64) double m0a[8];
+  alignas(64) double m0a[kTriangleGridLanes];
   _mm512_store_pd(m0a, m0);
   for (int j0 = 0; j0 < n0; ++j0) {
     _mm512_mask_storeu_pd(out + j0 * n1, lanes1, _mm512_mul_pd(_mm512_set1_pd(gain * m0a[j0]), m1));
@@ -84,11 +87,9 @@ T3TUNE_AVX512 void TriangleRegressor(double gain, __m512d m0, __m512d m1, int n0
 
 // The general kernel's result (EvaluateKernel) for a layout with IsTriangleGrid2, same bits, same counters.
 // Not inlined into the evaluator's AVX-512 version: inlined, it made the general kernel there ~6 % slower.
-__attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateTriangleGrid2(const FlsLayout& layout,
-                                                                               const FlsParameters<double>& p,
-                                                                               const double* x,
-                                                                               FlsWorkspace<double>* ws,
-                                                                               FlsRegressor<double>* regressor) {
+__attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateTriangleGrid2(
+    const FlsLayout& layout, const FlsParameters<double>& p, const double* x, FlsWorkspace<double>* ws,
+    FlsRegressor<double>* regressor) {
   ++ws->evaluations;
   const int n0 = layout.mfs[0], n1 = layout.mfs[1];
   const bool tied = layout.type == FlsType::kT1;

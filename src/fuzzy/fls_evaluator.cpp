@@ -33,8 +33,9 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const F
                                                                          const double* x, FlsWorkspace<double>* ws,
                                                                          FlsRegressor<double>* regressor,
                                                                          bool general_only) {
-  if (!general_only && fls_internal::IsTriangleGrid2(layout))
+  if (!general_only && fls_internal::IsTriangleGrid2(layout)) {
     return fls_internal::EvaluateTriangleGrid2(layout, p, x, ws, regressor);
+  }
   return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 

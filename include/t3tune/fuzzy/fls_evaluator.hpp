@@ -90,6 +90,7 @@ struct ActiveSide {
   int total = 0;                  // slots in use
 
   void Resize(int n, int num_mfs, int nq) {
+    // Chunks are read whole (finite padding); a policy's CompactTwoInputs writes two whole rows.
     const size_t slots = static_cast<size_t>(std::max(PaddedCount(num_mfs), 2 * kUnitPowerChunk));
     first.assign(static_cast<size_t>(n), 0);
     count.assign(static_cast<size_t>(n), 0);
