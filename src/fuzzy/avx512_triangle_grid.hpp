@@ -11,7 +11,6 @@
 #include <immintrin.h>
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 
 #include "avx512_math.hpp"
@@ -56,6 +55,8 @@ T3TUNE_AVX512 double AddRoundedProduct(double a, double b, double c) {
 
 // sum_j0 m0[j0] * (sum_j1 m1[j1] * rules[j0 * n1 + j1]), each sum left to right as the general kernel's rule
 // walk does: the inner sums for all j0 at once (lane j0, rules gathered by column), the outer one in order.
+// Written `acc + a * b` like the general kernel, so that the compiler contracts both into FMAs or neither
+// (it does at -O2, not at -O0).
 T3TUNE_AVX512 double TriangleNumerator(__m512d m0, __m512d m1, const double* rules, int n0, int n1,
                                        __mmask8 lanes0) {
   const __m256i row_start = _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(n1));
@@ -65,13 +66,18 @@ T3TUNE_AVX512 double TriangleNumerator(__m512d m0, __m512d m1, const double* rul
   for (int j1 = 0; j1 < n1; ++j1) {
     const __m512d column = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes0,
                                                     _mm256_add_epi32(row_start, _mm256_set1_epi32(j1)), rules, 8);
-    t = _mm512_fmadd_pd(_mm512_set1_pd(m1a[j1]), column, t);
+    t = t + _mm512_set1_pd(m1a[j1]) * column;
   }
   alignas(64) double m0a[kTriangleGridLanes], ta[kTriangleGridLanes];
   _mm512_store_pd(m0a, m0);
   _mm512_store_pd(ta, t);
   double acc = 0.0;
-  for (int j0 = 0; j0 < n0; ++j0) acc = std::fma(m0a[j0], ta[j0], acc);
+  for (int j0 = 0; j0 < n0; ++j0) {
+    acc += m0a[j0] * ta[j0];
+    // Keeps this loop scalar, as the general kernel's is: GCC vectorises it otherwise, rounding the products
+    // apart from the sums (other bits).
+    __asm__("" : "+v"(acc));
+  }
   return acc;
 }
 
