@@ -1,6 +1,7 @@
 // Nanoseconds per FLS evaluation (issue 2): T1, T2, T3 (K = 3) on a 2-input 5x5 and a 3-input 5x5x5 grid,
-// the regressor, T1 / T2 on two inputs forced through the general kernel, a plain generic loop (every MF, every rule, std::pow) and, when Debian's libfuzzylite-dev is
-// present, a fuzzylite Takagi-Sugeno engine of the T1 grid. All baselines run in the same process on the same
+// the regressor, T1 / T2 on two inputs forced through the general kernel, a plain generic loop (every MF,
+// every rule, std::pow) and, when Debian's libfuzzylite-dev is present, a fuzzylite Takagi-Sugeno engine of
+// the T1 grid. All baselines run in the same process on the same
 // points; the table at the end prints the ratios.
 //
 //   build-fls/bench/fls_bench --benchmark_min_time=0.5

@@ -154,7 +154,7 @@ TEST(FlsEvaluator, T2AndT3MatchTheSpecFormula) {
   };
   for (const auto& slices : slice_sets) {
     const FlsType type = slices.size() == 1 && slices[0].lower_level == 1.0 ? FlsType::kT2 : FlsType::kT3;
-    // {8, 8}: often more than 8 active MFs on the two inputs together (two rows of slots on AVX-512).
+    // {8, 8}: at times more than 8 active upper MFs on the two inputs together (two rows of slots on AVX-512).
     for (const std::vector<int>& mfs : {std::vector<int>{5, 5}, {3, 4, 2}, {6}, {8, 8}, {2, 7}}) {
       const FlsModel m = RandomModel(type, mfs, slices, &rng);
       FlsEvaluator eval(m);
@@ -293,19 +293,21 @@ TEST(FlsEvaluator, DoubleOverloadMatchesTheGenericTemplate) {
   }
 }
 
-// On AVX-512, T1 / T2 on two inputs of at most 8 MFs run a dense kernel (src/fuzzy/avx512_triangle_grid.hpp)
+// On AVX-512, T1 / T2 on two inputs of at most 8 MFs run a dense kernel (src/fuzzy/avx512_dense_two_input.hpp)
 // that must give the general kernel's bits: y, both regressor halves and the counters, on grids up to 8 x 8,
 // unsorted centres, gaps (zero denominators), empty lower supports, points on centres and support ends, NaN.
 TEST(FlsEvaluator, DenseTwoInputKernelGivesTheGeneralKernelsBits) {
-  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl")) {
+  const FlsModel probe = FlsModel::MakeGrid(FlsType::kT1, {"a", "b"}, {{-2.0, 2.0}, {-2.0, 2.0}}, {5, 5}, 1.5, 1.5);
+  if (!fls_internal::UsesDenseTwoInputKernel(FlsLayout(probe))) {
     GTEST_SKIP() << "no AVX-512: EvaluateFls is the general kernel itself";
   }
   std::mt19937_64 rng(10);
   std::uniform_int_distribution<int> pick(0, 99);
+  const std::vector<std::vector<int>> grids = {{5, 5}, {3, 7}, {8, 8}, {1, 5}, {2, 2}, {5, 1}, {8, 1}, {1, 1}};
   int compared = 0;
   std::int64_t zero_denominators = 0;
   for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
-    for (const std::vector<int>& mfs : {std::vector<int>{5, 5}, {3, 7}, {8, 8}, {1, 5}, {2, 2}}) {
+    for (const std::vector<int>& mfs : grids) {
       for (double narrow : {1.0, 0.3}) {  // 0.3: supports with gaps
         FlsModel m = RandomModel(type, mfs, {{1.0, 1.0}}, &rng);
         for (FlsInput& in : m.inputs) {
@@ -313,6 +315,7 @@ TEST(FlsEvaluator, DenseTwoInputKernelGivesTheGeneralKernelsBits) {
           for (double& w : in.lower_widths) w *= narrow;
         }
         const FlsLayout layout(m);
+        ASSERT_TRUE(fls_internal::UsesDenseTwoInputKernel(layout));
         const FlsFlatParameters p(m);
         FlsWorkspace<double> ws_dense(layout), ws_general(layout);
         FlsRegressor<double> reg_dense(layout), reg_general(layout);
@@ -347,8 +350,100 @@ TEST(FlsEvaluator, DenseTwoInputKernelGivesTheGeneralKernelsBits) {
       }
     }
   }
-  EXPECT_EQ(compared, 3 * 5 * 2 * 401);
+  EXPECT_EQ(compared, 3 * 8 * 2 * 401);
   EXPECT_GT(zero_denominators, 100);  // the gapped grids were met
+}
+
+// A consequent that is not finite (an adaptation gone wrong) reaches y only through the rules the point
+// spans, in the dense kernel as in the general one.
+TEST(FlsEvaluator, DenseTwoInputKernelReadsOnlyTheSpannedRules) {
+  FlsModel m = FlsModel::MakeGrid(FlsType::kT2, {"a", "b"}, {{-2.0, 2.0}, {-2.0, 2.0}}, {5, 5}, 1.5, 1.0);
+  for (size_t l = 0; l < m.upper_rules.size(); ++l) m.upper_rules[l] = m.lower_rules[l] = 0.5;
+  m.upper_rules[24] = std::numeric_limits<double>::quiet_NaN();  // rule (4, 4): centres (2, 2)
+  m.lower_rules[24] = std::numeric_limits<double>::infinity();
+  const FlsLayout layout(m);
+  const FlsFlatParameters p(m);
+  FlsWorkspace<double> ws(layout);
+  const double far[2] = {0.2, 0.3}, near[2] = {1.9, 1.8};
+  EXPECT_NEAR(EvaluateFls(layout, p.View(), far, &ws), 0.5, 1e-15);
+  EXPECT_NEAR(fls_internal::EvaluateFlsGeneralKernel(layout, p.View(), far, &ws), 0.5, 1e-15);
+  EXPECT_TRUE(std::isnan(EvaluateFls(layout, p.View(), near, &ws)));
+  EXPECT_TRUE(std::isnan(fls_internal::EvaluateFlsGeneralKernel(layout, p.View(), near, &ws)));
+}
+
+// Stage 1's register compaction (AVX-512) against a scalar reference: every pair of active sets for 8 + 8
+// MFs, and 300 random pairs for every other pair of counts 1..8 (x = 0, centres 1 + j / 64, width 2 makes MF j
+// active, 0.5 inactive).
+TEST(FlsEvaluator, TwoInputCompactionKeepsTheActiveMfsInOrder) {
+  std::mt19937_64 rng(12);
+  int checked = 0;
+  for (int n0 = 1; n0 <= 8; ++n0) {
+    for (int n1 = 1; n1 <= 8; ++n1) {
+      const int patterns = n0 == 8 && n1 == 8 ? 1 << 16 : 300;
+      for (int k = 0; k < patterns; ++k) {
+        const unsigned set = n0 == 8 && n1 == 8 ? static_cast<unsigned>(k) : static_cast<unsigned>(rng());
+        const int mfs[2] = {n0, n1};
+        std::vector<double> c, w;
+        for (int i = 0; i < 2; ++i) {
+          for (int j = 0; j < mfs[i]; ++j) {
+            c.push_back(1.0 + j / 64.0);
+            w.push_back((set >> (8 * i + j)) & 1 ? 2.0 : 0.5);
+          }
+        }
+        const double x[2] = {0.0, 0.0};
+        double diff[16], width[16];
+        int index[16], count[2];
+        if (!fls_internal::CompactTwoInputsForTest(x, c.data(), w.data(), mfs, diff, width, index, count)) {
+          GTEST_SKIP() << "no AVX-512: stage 1 is the scalar loop only";
+        }
+        int s = 0;
+        for (int i = 0; i < 2; ++i) {
+          int active = 0;
+          for (int j = 0; j < mfs[i]; ++j) {
+            const size_t m = static_cast<size_t>(i * n0 + j);
+            if (!(std::fabs(x[i] - c[m]) < w[m])) continue;
+            ASSERT_EQ(index[s], j) << n0 << "x" << n1 << " set " << set;
+            ASSERT_EQ(diff[s], std::fabs(x[i] - c[m]));
+            ASSERT_EQ(width[s], w[m]);
+            ++s;
+            ++active;
+          }
+          ASSERT_EQ(count[i], active);
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, (1 << 16) + 63 * 300);
+}
+
+// T3 on two wide-support 8-MF inputs: often more than 8 active MFs on both footprint sides (stage 1's second
+// row on AVX-512), checked against the SPEC formula.
+TEST(FlsEvaluator, TwoInputsWithManyActiveMfsMatchTheSpecFormula) {
+  std::mt19937_64 rng(13);
+  FlsModel m = RandomModel(FlsType::kT3, {8, 8}, kT3Slices, &rng);
+  for (FlsInput& in : m.inputs) {
+    for (double& w : in.upper_widths) w *= 3.0;
+    for (double& w : in.lower_widths) w *= 3.0;
+  }
+  FlsEvaluator eval(m);
+  int upper_rows2 = 0, lower_rows2 = 0;
+  for (const auto& x : RandomPoints(2, 400, &rng)) {
+    EXPECT_NEAR(eval.Evaluate(x.data()), SpecFormula(m, x), 1e-13);
+    int up = 0, lo = 0;
+    for (size_t i = 0; i < 2; ++i) {
+      const FlsInput& in = m.inputs[i];
+      const double xi = Clamp(x[i], in.centres);
+      for (size_t j = 0; j < in.centres.size(); ++j) {
+        up += std::fabs(xi - in.centres[j]) < in.upper_widths[j];
+        lo += std::fabs(xi - in.centres[j]) < in.lower_widths[j];
+      }
+    }
+    upper_rows2 += up > 8;
+    lower_rows2 += lo > 8;
+  }
+  EXPECT_GT(upper_rows2, 100);
+  EXPECT_GT(lower_rows2, 100);
 }
 
 // --- Derivatives: Jets against central finite differences. ---

@@ -70,7 +70,7 @@ T3TUNE_AVX512 __m512d PowSeries(__m512d d, const UnitPowSeries& s) {
 
 // The distances |x - c_j| and widths w_j of one input's MFs j < count (lanes beyond: distance 0, width 1); returns
 // the lanes whose support contains x, |x - c_j| < w_j. Shared by the evaluator's AVX-512 stage 1 and the dense
-// T1 / T2 kernel (avx512_triangle_grid.hpp).
+// T1 / T2 kernel (avx512_dense_two_input.hpp).
 T3TUNE_AVX512 __mmask8 SupportDistances(double x, const double* c, const double* w, int count, __m512d* d,
                                         __m512d* width) {
   const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1);
@@ -101,8 +101,9 @@ struct Avx512BatchMath : PolyBatchMath {
   // it when the policy has it): the MFs with |x_i - c| < w of both inputs, compacted in registers (input 0's
   // first, each in MF order) and stored as whole 8-lane rows, the width stage 2 loads them in (scalar stores
   // under a vector load do not forward; 12 % of a T3 evaluation). x: the clamped inputs; c, w: both inputs'
-  // centres and widths; diff[s] = |x_i - c_j|, width[s] = w_j, index[s] = j, padding lanes diff 0, width 1;
-  // count[i] = input i's active MFs. diff, width and index need room for 16 values.
+  // centres and widths; diff[s] = |x_i - c_j|, width[s] = w_j, index[s] = j; count[i] = input i's active MFs.
+  // Lanes past the active ones hold finite filler (the first row: distance 0, width 1; the second: copies of
+  // input 1's entries), never read as slots. diff, width and index need room for 16 values.
   __attribute__((target("arch=x86-64-v4"))) static void CompactTwoInputs(const double* x, const double* c,
                                                                           const double* w, const int* mfs,
                                                                           double* diff, double* width, int* index,

@@ -2,13 +2,13 @@
 // three times (GCC function multiversioning, chosen once at load time by the CPU): plain x86-64 with the C
 // library's log/exp, AVX2 + FMA with the vectorised kernels of poly_math.hpp, AVX-512 with those and the
 // direct powers of avx512_math.hpp, and there T1 / T2 on two inputs take the dense kernel of
-// avx512_triangle_grid.hpp (same bits as the general one). `flatten` inlines
+// avx512_dense_two_input.hpp (same bits as the general one). `flatten` inlines
 // the whole kernel into each version, so every loop in it is compiled for the same vector width (mixing
 // widths between a writer and the next reader made stores fail to forward and cost more than the work).
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
 #include "avx512_math.hpp"
-#include "avx512_triangle_grid.hpp"
+#include "avx512_dense_two_input.hpp"
 #include "poly_math.hpp"
 
 namespace t3tune {
@@ -33,13 +33,34 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const F
                                                                          const double* x, FlsWorkspace<double>* ws,
                                                                          FlsRegressor<double>* regressor,
                                                                          bool general_only) {
-  if (!general_only && fls_internal::IsTriangleGrid2(layout)) {
-    return fls_internal::EvaluateTriangleGrid2(layout, p, x, ws, regressor);
+  // The dense kernel's bits equal the general kernel's only while both round the same operations (see its
+  // header); DenseTwoInputKernelGivesTheGeneralKernelsBits guards that.
+  if (!general_only && fls_internal::IsDenseTwoInput(layout)) {
+    return fls_internal::EvaluateDenseTwoInput(layout, p, x, ws, regressor);
   }
   return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 
+__attribute__((target("default"))) bool DenseTwoInputCpu() { return false; }
+__attribute__((target("arch=x86-64-v4"))) bool DenseTwoInputCpu() { return true; }
+
+__attribute__((target("default"))) bool CompactTwoInputsOnCpu(const double*, const double*, const double*,
+                                                              const int*, double*, double*, int*, int*) {
+  return false;
+}
+__attribute__((target("arch=x86-64-v4"))) bool CompactTwoInputsOnCpu(const double* x, const double* c,
+                                                                     const double* w, const int* mfs, double* diff,
+                                                                     double* width, int* index, int* count) {
+  poly_math::Avx512BatchMath::CompactTwoInputs(x, c, w, mfs, diff, width, index, count);
+  return true;
+}
+
 #else
+
+bool DenseTwoInputCpu() { return false; }
+bool CompactTwoInputsOnCpu(const double*, const double*, const double*, const int*, double*, double*, int*, int*) {
+  return false;
+}
 
 double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                       FlsWorkspace<double>* ws, FlsRegressor<double>* regressor, bool) {
@@ -53,6 +74,15 @@ double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, c
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
   return EvaluateDouble(layout, p, x, ws, regressor, false);
+}
+
+bool fls_internal::UsesDenseTwoInputKernel(const FlsLayout& layout) {
+  return DenseTwoInputCpu() && IsDenseTwoInput(layout);
+}
+
+bool fls_internal::CompactTwoInputsForTest(const double* x, const double* c, const double* w, const int* mfs,
+                                           double* diff, double* width, int* index, int* count) {
+  return CompactTwoInputsOnCpu(x, c, w, mfs, diff, width, index, count);
 }
 
 double fls_internal::EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p,

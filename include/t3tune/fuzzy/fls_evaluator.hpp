@@ -114,6 +114,15 @@ struct HasTwoInputCompaction : std::false_type {};
 template <typename Math>
 struct HasTwoInputCompaction<Math, std::void_t<decltype(&Math::CompactTwoInputs)>> : std::true_type {};
 
+// Every entry of both regressor halves set to v (NaN input, zero denominator), when there is a regressor.
+template <typename T>
+void FillRegressor(FlsRegressor<T>* regressor, const T& v) {
+  if (regressor != nullptr) {
+    std::fill(regressor->upper.begin(), regressor->upper.end(), v);
+    std::fill(regressor->lower.begin(), regressor->lower.end(), v);
+  }
+}
+
 // Slots whose powers are computed together: a whole vector batch for doubles, one at a time for Jets (their
 // derivative vectors make a wide chunk a large copy for nothing).
 template <typename T>
@@ -279,12 +288,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   ActiveSide<T>& lo = ws->lower_;
   ++ws->evaluations;
 
-  auto fill_regressor = [&](const T& v) {
-    if (regressor != nullptr) {
-      std::fill(regressor->upper.begin(), regressor->upper.end(), v);
-      std::fill(regressor->lower.begin(), regressor->lower.end(), v);
-    }
-  };
+  auto fill_regressor = [&](const T& v) { FillRegressor(regressor, v); };
 
   // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| < w. Doubles
   //    store every MF and advance the slot count by the test (no data-dependent branch); the division by the
@@ -313,22 +317,14 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   // Two small inputs on AVX-512: the compaction in registers, rows stored whole (same slots as the loop below).
   bool compacted = false;
   if constexpr (kPlain && HasTwoInputCompaction<Math>::value) {
-    if (n == 2 && !direct_up && !direct_lo && std::max(layout.mfs[0], layout.mfs[1]) <= kUnitPowerChunk) {
+    compacted = n == 2 && !direct_up && !direct_lo && std::max(layout.mfs[0], layout.mfs[1]) <= kUnitPowerChunk;
+    if (compacted) {
       const int* mfs = layout.mfs.data();
       const T xi[2] = {ClampToCentres(x[0], p.centres, mfs[0]), ClampToCentres(x[1], p.centres + mfs[0], mfs[1])};
       Math::CompactTwoInputs(xi, p.centres, p.upper_widths, mfs, up_diff, up_width, up_index, up.count.data());
       if (!tied) {
         Math::CompactTwoInputs(xi, p.centres, p.lower_widths, mfs, lo_diff, lo_width, lo_index, lo.count.data());
       }
-      for (int i = 0; i < 2; ++i) {
-        up.first[static_cast<size_t>(i)] = nu;
-        nu += up.count[static_cast<size_t>(i)];
-        any_empty = any_empty || up.count[static_cast<size_t>(i)] == 0;
-        lo.first[static_cast<size_t>(i)] = nl;
-        nl += lo.count[static_cast<size_t>(i)];
-        lower_empty = lower_empty || lo.count[static_cast<size_t>(i)] == 0;
-      }
-      compacted = true;
     }
   }
   for (int i = 0; i < n && !compacted; ++i) {
@@ -376,12 +372,18 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
         }
       }
     }
-    up.first[static_cast<size_t>(i)] = start_u;
     up.count[static_cast<size_t>(i)] = nu - start_u;
-    lo.first[static_cast<size_t>(i)] = start_l;
     lo.count[static_cast<size_t>(i)] = nl - start_l;
-    any_empty = any_empty || nu == start_u;
-    lower_empty = lower_empty || nl == start_l;
+  }
+  // Input i's slots follow input i - 1's.
+  nu = nl = 0;
+  for (int i = 0; i < n; ++i) {
+    up.first[static_cast<size_t>(i)] = nu;
+    lo.first[static_cast<size_t>(i)] = nl;
+    nu += up.count[static_cast<size_t>(i)];
+    nl += lo.count[static_cast<size_t>(i)];
+    any_empty = any_empty || up.count[static_cast<size_t>(i)] == 0;
+    lower_empty = lower_empty || lo.count[static_cast<size_t>(i)] == 0;
   }
   up.total = nu;
   lo.total = nl;
@@ -647,10 +649,16 @@ double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, cons
 
 namespace fls_internal {
 // The double overload without its special case (on AVX-512, T1 / T2 on two inputs of at most 8 MFs each take
-// the dense kernel of src/fuzzy/avx512_triangle_grid.hpp): the same result by the general kernel, for tests
+// the dense kernel of src/fuzzy/avx512_dense_two_input.hpp): the same result by the general kernel, for tests
 // and benchmarks to compare against.
 double EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                                 FlsWorkspace<double>* ws, FlsRegressor<double>* regressor = nullptr);
+// Whether EvaluateFls takes that dense kernel for this layout on this CPU.
+bool UsesDenseTwoInputKernel(const FlsLayout& layout);
+// Stage 1's register compaction for two inputs (Avx512BatchMath::CompactTwoInputs), for tests; false (and
+// nothing written) where the CPU has no AVX-512.
+bool CompactTwoInputsForTest(const double* x, const double* c, const double* w, const int* mfs, double* diff,
+                             double* width, int* index, int* count);
 }  // namespace fls_internal
 
 // Convenience for double evaluation of one model: owns the layout, flat parameters and a workspace.
