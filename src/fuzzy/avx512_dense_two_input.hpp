@@ -104,10 +104,9 @@ __attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateDenseT
   ++ws->evaluations;
   const int n0 = layout.mfs[0], n1 = layout.mfs[1];
   const bool tied = layout.type == FlsType::kT1;
-  auto fill_regressor = [&](double v) { FillRegressor(regressor, v); };
   if (!(x[0] == x[0]) || !(x[1] == x[1])) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    fill_regressor(nan);
+    FillRegressor(regressor, nan);
     return nan;
   }
   const __mmask8 lanes1 = static_cast<__mmask8>((1u << n1) - 1);
@@ -118,7 +117,7 @@ __attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateDenseT
   const __mmask8 active_up1 = TriangleMemberships(x1, c1, p.upper_widths + n0, n1, &up1);
   if (active_up0 == 0 || active_up1 == 0) {
     ++ws->zero_denominators;
-    fill_regressor(0.0);
+    FillRegressor(regressor, 0.0);
     return 0.0;
   }
   bool use_lower = false;

@@ -41,9 +41,6 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const F
   return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 
-__attribute__((target("default"))) bool DenseTwoInputCpu() { return false; }
-__attribute__((target("arch=x86-64-v4"))) bool DenseTwoInputCpu() { return true; }
-
 __attribute__((target("default"))) bool CompactTwoInputsOnCpu(const double*, const double*, const double*,
                                                               const int*, double*, double*, int*, int*) {
   return false;
@@ -57,7 +54,6 @@ __attribute__((target("arch=x86-64-v4"))) bool CompactTwoInputsOnCpu(const doubl
 
 #else
 
-bool DenseTwoInputCpu() { return false; }
 bool CompactTwoInputsOnCpu(const double*, const double*, const double*, const int*, double*, double*, int*, int*) {
   return false;
 }
@@ -77,7 +73,8 @@ double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, cons
 }
 
 bool fls_internal::UsesDenseTwoInputKernel(const FlsLayout& layout) {
-  return DenseTwoInputCpu() && IsDenseTwoInput(layout);
+  // BatchPowSeries' direct route and the dense kernel are both the x86-64-v4 clones: one load-time choice.
+  return BatchPowSeriesIsDirect() && IsDenseTwoInput(layout);
 }
 
 bool fls_internal::CompactTwoInputsForTest(const double* x, const double* c, const double* w, const int* mfs,

@@ -288,8 +288,6 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   ActiveSide<T>& lo = ws->lower_;
   ++ws->evaluations;
 
-  auto fill_regressor = [&](const T& v) { FillRegressor(regressor, v); };
-
   // 1. Clamp each input; collect the MFs whose upper (and lower) support contains it: |x - c| < w. Doubles
   //    store every MF and advance the slot count by the test (no data-dependent branch); the division by the
   //    width waits for stage 2, where it is one vector operation per chunk (except for T1 / T2, below).
@@ -310,7 +308,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   for (int i = 0; i < n; ++i) {
     if (!(x[i] == x[i])) {
       const T nan = T(std::numeric_limits<double>::quiet_NaN());
-      fill_regressor(nan);
+      FillRegressor(regressor, nan);
       return nan;
     }
   }
@@ -389,7 +387,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   lo.total = nl;
   if (any_empty) {
     ++ws->zero_denominators;
-    fill_regressor(T(0.0));
+    FillRegressor(regressor, T(0.0));
     return T(0.0);
   }
   const bool use_lower = !tied && !lower_empty;  // else every lower firing is 0
@@ -590,7 +588,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
 
   // 5. Regressor: xi_l = sum_q gain_q * firing_lq, written for the spanned rules only.
   if (regressor != nullptr) {
-    fill_regressor(T(0.0));
+    FillRegressor(regressor, T(0.0));
     auto spread = [&](const ActiveSide<T>& side, T* out) {
       const int first_last = side.first[static_cast<size_t>(n - 1)];
       const int last_count = side.count[static_cast<size_t>(n - 1)];

@@ -119,21 +119,26 @@ struct Entry {
 };
 inline constexpr Entry kPrograms[] = {{kDefaultUpper, Size(kDefaultUpper)}, {kDefaultLower, Size(kDefaultLower)}};
 
-// Op k of program `ops` and the rest, over rows of kWidth values.
+// One non-exp op over rows of kWidth values: r = sqrt(ra) or ra * rb. Through a local: r may alias ra or rb
+// only as whole rows, never partly, but the compiler cannot know.
+template <typename T, int kWidth>
+inline void RunOp(bool root, const T* ra, const T* rb, T* r) {
+  using std::sqrt;
+  T v[kWidth];
+  if (root) {
+    for (int m = 0; m < kWidth; ++m) v[m] = sqrt(ra[m]);
+  } else {
+    for (int m = 0; m < kWidth; ++m) v[m] = ra[m] * rb[m];
+  }
+  for (int m = 0; m < kWidth; ++m) r[m] = v[m];
+}
+
+// Op k of program `ops` and the rest, over rows of kWidth values (every row offset a constant).
 template <typename T, int kWidth, const UnitPowerPlan::Op* ops, int kSize, int k = 0>
 inline void Run(T* base) {
   if constexpr (k < kSize) {
-    using std::sqrt;
     constexpr UnitPowerPlan::Op op = ops[k];
-    const T* ra = base + op.a * kWidth;
-    const T* rb = base + op.b * kWidth;
-    T v[kWidth];
-    if constexpr (op.kind == Kind::kSqrt) {
-      for (int m = 0; m < kWidth; ++m) v[m] = sqrt(ra[m]);
-    } else {
-      for (int m = 0; m < kWidth; ++m) v[m] = ra[m] * rb[m];
-    }
-    for (int m = 0; m < kWidth; ++m) base[op.dest * kWidth + m] = v[m];
+    RunOp<T, kWidth>(op.kind == Kind::kSqrt, base + op.a * kWidth, base + op.b * kWidth, base + op.dest * kWidth);
     Run<T, kWidth, ops, kSize, k + 1>(base);
   }
 }
@@ -246,14 +251,7 @@ inline void RunUnitPowerPlan(const UnitPowerPlan& plan, T* base, int width_dynam
     const T* rb = base + ops[k].b * width;
     const bool root = ops[k].kind == Kind::kSqrt;
     if constexpr (kWidth > 0) {
-      // Through a local: r may alias ra or rb only as whole rows, never partly, but the compiler cannot know.
-      T v[kWidth];
-      if (root) {
-        for (int m = 0; m < kWidth; ++m) v[m] = sqrt(ra[m]);
-      } else {
-        for (int m = 0; m < kWidth; ++m) v[m] = ra[m] * rb[m];
-      }
-      for (int m = 0; m < kWidth; ++m) r[m] = v[m];
+      unit_power_program::RunOp<T, kWidth>(root, ra, rb, r);
     } else if (root) {
       FillChunks(r, width, [&](int m) { return T(sqrt(ra[m])); });
     } else {
