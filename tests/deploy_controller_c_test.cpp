@@ -386,7 +386,8 @@ TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastB
   // input at t = 2.32 s), so any difference in the last bits grows until it shows. The FLS of the two sides
   // differ in their last bits (docs/deploy.md); how soon that shows depends on which bits, so the yardstick is
   // the loop itself: the library against a second library controller whose FLS consequents are moved up by
-  // 1 ulp before every step (ulp-level noise in the FLS output, as between the two implementations). The generated code must stay within 1e-12 of the library at least half as long as that
+  // 1 ulp before every step (ulp-level noise in the FLS output, as between the two implementations). The
+  // generated code must stay within 1e-12 of the library at least half as long as that
   // (and every step before), i.e. it differs from the library no more than ulp-level noise would.
   const Variant& v = FindVariant("paper");
   double t_ulp = -1.0;

@@ -4,7 +4,8 @@
 // ones have membership 0, and the whole grid is walked with fixed trip counts (the model's MF counts): no
 // slot arrays, no data-dependent branches. Adding the inactive MFs' exact zeros in the general kernel's
 // order (0 * w = 0 and s + 0 = s: memberships are finite and non-negative, and rules outside the spanned
-// ones are not read) gives the same bits as the general kernel (tests/fls_evaluator_test.cpp compares the two on every case).
+// ones count as 0) gives the same bits as the general kernel (tests/fls_evaluator_test.cpp compares the two
+// on every case).
 // Every function here is compiled for x86-64-v4 only (see avx512_math.hpp).
 #pragma once
 

@@ -177,7 +177,9 @@ class FlsWorkspace {
         static_cast<size_t>((layout.upper_powers.NumRows() + layout.lower_powers.NumRows()) * chunk), T(0.0));
     weight_.assign(static_cast<size_t>(lanes_), T(0.0));  // padding lanes weigh 0
     keep_.assign(static_cast<size_t>(2 * chunk), T(1.0));
-    for (int q = 0; q < num_levels_; ++q) weight_[static_cast<size_t>(q)] = T(layout.level_weight[static_cast<size_t>(q)]);
+    for (int q = 0; q < num_levels_; ++q) {
+      weight_[static_cast<size_t>(q)] = T(layout.level_weight[static_cast<size_t>(q)]);
+    }
     prefix_.assign(static_cast<size_t>((num_inputs_ + 1) * lanes_), T(0.0));
     level_scratch_.assign(static_cast<size_t>(4 * lanes_), T(0.0));
   }
