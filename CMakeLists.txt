@@ -42,8 +42,7 @@ target_compile_options(t3tune PRIVATE ${T3TUNE_WARNINGS})
 # evaluator's arguments are never negative, and nothing reads errno). Results are the same bits.
 set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
   PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}"
-  T3TUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt yaml-cpp SUNDIALS::cvode SUNDIALS::nvecserial)
 if(T3TUNE_WITH_OPENMP)
@@ -51,12 +50,22 @@ if(T3TUNE_WITH_OPENMP)
   target_compile_definitions(t3tune PUBLIC T3TUNE_WITH_OPENMP=1)
 endif()
 
+# The program's workflows (main job, Table 2 experiment, plots): part of the program, not of the library.
+# T3TUNE_SOURCE_DIR locates the committed datasets and specs for the program's defaults; it never reaches
+# the installed library or its exported target.
+file(GLOB T3TUNE_WORKFLOW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/t3tune/workflows/*.cpp)
+add_library(t3tune_workflows STATIC ${T3TUNE_WORKFLOW_SOURCES})
+target_include_directories(t3tune_workflows PUBLIC ${PROJECT_SOURCE_DIR}/apps/t3tune)
+target_compile_options(t3tune_workflows PRIVATE ${T3TUNE_WARNINGS})
+target_compile_definitions(t3tune_workflows PUBLIC T3TUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(t3tune_workflows PUBLIC t3tune)
+
 # The program.
 file(GLOB T3TUNE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/t3tune/*.cpp)
 add_executable(t3tune_app ${T3TUNE_APP_SOURCES})
 set_target_properties(t3tune_app PROPERTIES OUTPUT_NAME t3tune RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(t3tune_app PRIVATE ${T3TUNE_WARNINGS})
-target_link_libraries(t3tune_app PRIVATE t3tune CLI11::CLI11)
+target_link_libraries(t3tune_app PRIVATE t3tune_workflows CLI11::CLI11)
 
 install(TARGETS t3tune EXPORT t3tuneTargets ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
 install(TARGETS t3tune_app RUNTIME DESTINATION bin)

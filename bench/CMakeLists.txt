@@ -4,7 +4,7 @@ foreach(src ${T3TUNE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${T3TUNE_WARNINGS})
-  target_link_libraries(${name} PRIVATE t3tune benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE t3tune_workflows benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 # fuzzylite comparison, when Debian's libfuzzylite-dev is present.

@@ -28,7 +28,7 @@
 #include "t3tune/deploy/compiled_c_code.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
 
 namespace t3tune {

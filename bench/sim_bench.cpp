@@ -14,7 +14,7 @@
 
 #include "t3tune/control/controller.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rollout.hpp"
 
 namespace {

@@ -3,7 +3,7 @@ include(GoogleTest)
 file(GLOB T3TUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(t3tune_tests ${T3TUNE_TEST_SOURCES})
 target_compile_options(t3tune_tests PRIVATE ${T3TUNE_WARNINGS})
-target_link_libraries(t3tune_tests PRIVATE t3tune GTest::gtest GTest::gtest_main)
+target_link_libraries(t3tune_tests PRIVATE t3tune_workflows GTest::gtest GTest::gtest_main)
 target_compile_definitions(t3tune_tests PRIVATE
   T3TUNE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   T3TUNE_BINARY="$<TARGET_FILE:t3tune_app>")

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/sim/rollout.hpp"
 
 namespace t3tune {

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "t3tune/control/controller.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 namespace {

@@ -25,7 +25,7 @@
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/noise.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
 #include "t3tune/sim/rollout.hpp"
 

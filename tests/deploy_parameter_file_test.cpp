@@ -12,9 +12,9 @@
 
 #include "t3tune/deploy/c_toolchain.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 
 namespace t3tune {
 namespace {

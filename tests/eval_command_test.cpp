@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune {

@@ -11,7 +11,7 @@
 #include "t3tune/deploy/c_toolchain.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/rollout.hpp"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "t3tune/io/figure.hpp"
+#include "workflows/figure.hpp"
 
 namespace t3tune {
 namespace {

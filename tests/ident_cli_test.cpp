@@ -8,9 +8,9 @@
 #include <sys/wait.h>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune {

@@ -7,7 +7,7 @@
 
 #include "t3tune/ident/dataset_generator.hpp"
 #include "t3tune/ident/ident_log.hpp"
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 namespace t3tune {
 namespace {

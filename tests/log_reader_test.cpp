@@ -11,7 +11,7 @@
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
 #include "t3tune/ident/ident_log.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 namespace {

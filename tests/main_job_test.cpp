@@ -7,8 +7,8 @@
 #include <string>
 
 #include "t3tune/deploy/parameter_file.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune {

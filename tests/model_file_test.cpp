@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "t3tune/fuzzy/fls_model.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
 
 namespace t3tune {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "t3tune/sim/error_dynamics.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
 
 namespace t3tune {

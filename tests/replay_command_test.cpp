@@ -7,7 +7,7 @@
 #include <string>
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/sim/open_loop.hpp"
 
 namespace t3tune {

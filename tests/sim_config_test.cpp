@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/io/sim_config.hpp"
 
 namespace t3tune {

@@ -6,8 +6,8 @@
 #include <string>
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/json_file.hpp"
 
 namespace t3tune {
 namespace {

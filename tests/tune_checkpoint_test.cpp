@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 
 namespace t3tune {

@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/rollout.hpp"
 #include "t3tune/tune/aggregate.hpp"

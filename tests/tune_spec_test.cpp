@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
 
 namespace t3tune {

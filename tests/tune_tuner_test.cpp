@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "tune_test_problems.hpp"

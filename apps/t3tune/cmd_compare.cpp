@@ -4,10 +4,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
-#include "t3tune/report/table2_experiment.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
+#include "workflows/table2_experiment.hpp"
 
 namespace t3tune::app {
 namespace {

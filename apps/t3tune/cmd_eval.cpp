@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune::app {

@@ -8,8 +8,8 @@
 #include "commands.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune::app {
 namespace {

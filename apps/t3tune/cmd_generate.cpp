@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "t3tune/ident/dataset_generator.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune::app {
 namespace {

@@ -10,8 +10,8 @@
 #include "commands.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/identify.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune::app {

@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/io/model_file.hpp"
-#include "t3tune/report/model_plots.hpp"
-#include "t3tune/report/run_plots.hpp"
+#include "workflows/model_plots.hpp"
+#include "workflows/run_plots.hpp"
 
 namespace t3tune::app {
 namespace {

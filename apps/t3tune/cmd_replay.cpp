@@ -4,8 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/open_loop.hpp"
 

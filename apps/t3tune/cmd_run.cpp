@@ -5,7 +5,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "t3tune/report/main_job.hpp"
+#include "workflows/main_job.hpp"
 
 namespace t3tune::app {
 namespace {

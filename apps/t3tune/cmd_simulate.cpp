@@ -5,9 +5,9 @@
 
 #include "commands.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/rollout.hpp"
 

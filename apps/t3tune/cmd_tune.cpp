@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"t3tune: type-3 fuzzy identification, controller tuning and export for chained-form robots"};

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 namespace t3tune {
 

@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 

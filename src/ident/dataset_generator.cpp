@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "t3tune/ident/gaussian_sampler.hpp"
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/sim/rk4.hpp"
 
 namespace t3tune {

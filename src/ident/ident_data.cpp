@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/dynamics/reference.hpp"
 
 namespace t3tune {
 

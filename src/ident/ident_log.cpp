@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 namespace {

@@ -18,8 +18,8 @@
 #include "t3tune/ident/linear_prior.hpp"
 #include "t3tune/ident/output_error_cost.hpp"
 #include "t3tune/ident/variable_projection_cost.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 namespace {

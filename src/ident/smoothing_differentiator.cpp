@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 namespace t3tune {
 

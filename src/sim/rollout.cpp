@@ -7,7 +7,7 @@
 #include "cvode_stepper.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/noise.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
 
 namespace t3tune {

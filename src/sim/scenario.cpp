@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 namespace t3tune {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 
 namespace t3tune {
 namespace {

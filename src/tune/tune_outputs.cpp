@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
 
 namespace t3tune {

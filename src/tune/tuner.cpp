@@ -13,8 +13,8 @@
 #include <stdexcept>
 
 #include "progress_meter.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/start_design.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "t3tune/tune/variable_scaling.hpp"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 namespace t3tune {
 

@@ -16,17 +16,10 @@
 #include <vector>
 
 #include "t3tune/control/controller_config.hpp"
+#include "t3tune/dynamics/reference_sample.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
 namespace t3tune {
-
-// The reference at one instant (SPEC section 1): zd, zd', ud, ud'.
-struct ReferenceSample {
-  double zd[3] = {0.0, 0.0, 0.0};
-  double zd_dot[3] = {0.0, 0.0, 0.0};
-  double ud[2] = {0.0, 0.0};
-  double ud_dot[2] = {0.0, 0.0};
-};
 
 struct ControllerInput {
   double t = 0.0;

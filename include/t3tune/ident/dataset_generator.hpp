@@ -23,8 +23,8 @@
 #include <cstdint>
 #include <string>
 
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
 
 namespace t3tune {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 
 namespace t3tune {
 

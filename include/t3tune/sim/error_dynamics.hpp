@@ -10,8 +10,8 @@
 // z3d grows like 0.32 e^t.
 #pragma once
 
-#include "t3tune/plant/chained_plant.hpp"
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/dynamics/reference.hpp"
 
 namespace t3tune {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
 #include "t3tune/sim/scenario.hpp"
 
 namespace t3tune {

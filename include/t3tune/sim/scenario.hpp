@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
 
 namespace t3tune {
 

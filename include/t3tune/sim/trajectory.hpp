@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "t3tune/control/controller.hpp"
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 
 namespace t3tune {
 

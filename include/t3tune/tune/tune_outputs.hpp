@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
 

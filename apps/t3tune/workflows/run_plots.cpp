@@ -1,6 +1,6 @@
-#include "t3tune/report/run_plots.hpp"
+#include "workflows/run_plots.hpp"
 
-#include "t3tune/io/figure.hpp"
+#include "workflows/figure.hpp"
 
 namespace t3tune {
 namespace {

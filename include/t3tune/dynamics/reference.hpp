@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "t3tune/control/controller.hpp"
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/dynamics/reference_sample.hpp"
 
 namespace t3tune {
 

@@ -1,4 +1,4 @@
-#include "t3tune/sim/reference.hpp"
+#include "t3tune/dynamics/reference.hpp"
 
 namespace t3tune {
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 
 namespace t3tune {
 

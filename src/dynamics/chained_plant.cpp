@@ -1,4 +1,4 @@
-#include "t3tune/plant/chained_plant.hpp"
+#include "t3tune/dynamics/chained_plant.hpp"
 
 namespace t3tune {
 

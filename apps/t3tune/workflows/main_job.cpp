@@ -1,4 +1,4 @@
-#include "t3tune/report/main_job.hpp"
+#include "workflows/main_job.hpp"
 
 #include <chrono>
 #include <cstdarg>
@@ -10,14 +10,14 @@
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/ident/identify.hpp"
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/csv_table.hpp"
-#include "t3tune/io/input_error.hpp"
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
-#include "t3tune/report/model_plots.hpp"
-#include "t3tune/report/run_plots.hpp"
-#include "t3tune/report/table2_experiment.hpp"
+#include "workflows/model_plots.hpp"
+#include "workflows/run_plots.hpp"
+#include "workflows/table2_experiment.hpp"
 #include "t3tune/sim/noise.hpp"
 #include "t3tune/sim/rollout.hpp"
 #include "t3tune/tune/rollout_problem.hpp"

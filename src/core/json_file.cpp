@@ -1,7 +1,7 @@
-#include "t3tune/io/json_file.hpp"
+#include "t3tune/core/json_file.hpp"
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 

@@ -1,4 +1,4 @@
-#include "t3tune/report/table2_experiment.hpp"
+#include "workflows/table2_experiment.hpp"
 
 #include <chrono>
 #include <cmath>

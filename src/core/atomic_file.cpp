@@ -1,4 +1,4 @@
-#include "t3tune/io/atomic_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
 
 #include <unistd.h>
 
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 

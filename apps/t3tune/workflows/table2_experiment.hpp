@@ -15,7 +15,7 @@
 
 #include "t3tune/control/controller_config.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/sim/scenario.hpp"
 
 namespace t3tune {

@@ -1,11 +1,11 @@
-#include "t3tune/report/model_plots.hpp"
+#include "workflows/model_plots.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
 #include "t3tune/fuzzy/fls_layout.hpp"
 #include "t3tune/fuzzy/membership.hpp"
-#include "t3tune/io/figure.hpp"
+#include "workflows/figure.hpp"
 
 namespace t3tune {
 namespace {

@@ -1,12 +1,12 @@
-#include "t3tune/io/csv_table.hpp"
+#include "t3tune/core/csv_table.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
 namespace {

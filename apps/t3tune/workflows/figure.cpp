@@ -1,4 +1,4 @@
-#include "t3tune/io/figure.hpp"
+#include "workflows/figure.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -9,8 +9,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "t3tune/io/atomic_file.hpp"
-#include "t3tune/io/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
 
 extern char** environ;
 
