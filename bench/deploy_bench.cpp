@@ -27,6 +27,7 @@
 #include "t3tune/control/controller.hpp"
 #include "t3tune/deploy/compiled_c_code.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
@@ -54,24 +55,25 @@ struct Recording {
 
 // One closed-loop run with the library's controller; every controller input is kept.
 Recording Record(const ControllerConfig& config) {
-  const ChainedPlant plant{PlantFunction::kCaseStudy, Disturbance::kCaseStudy};
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const ErrorDynamics dynamics(plant, *CaseStudyReferencePtr());
   ControllerState state(config);
   ControllerWorkspace ws(config);
   Recording rec;
-  double x[kErrorStateSize] = {1.0, 0.0, 1.0, 0.0};
+  double x[kCaseStudyLoopSize] = {1.0, 0.0, 1.0, 0.0};
   for (int k = 0; k <= 10000; ++k) {
     const double t = k * config.ts;
     ControllerInput in;
     in.t = t;
-    in.ref = Reference::Sample(plant, t, x[3]);
+    in.ref = CaseStudyReferencePtr()->Sample(t, &x[3], plant);
     for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + x[i];
     const ControllerOutput out = Step(config, in, &state, &ws);
     rec.inputs.push_back(in);
     const ReferenceSample& r = in.ref;
     rec.rows.insert(rec.rows.end(), {t, in.z[0], in.z[1], in.z[2], r.zd[0], r.zd[1], r.zd[2], r.zd_dot[0],
                                      r.zd_dot[1], r.zd_dot[2], r.ud[0], r.ud[1], r.ud_dot[0], r.ud_dot[1]});
-    auto rhs = [&](double tt, const double* xx, double* dx) { ErrorDynamics(plant, tt, xx, out.u, 0.0, dx); };
-    Rk4Step<kErrorStateSize>(rhs, t, config.ts, x);
+    auto rhs = [&](double tt, const double* xx, double* dx) { dynamics(tt, xx, out.u, 0.0, dx); };
+    Rk4Step<kCaseStudyLoopSize>(rhs, t, config.ts, x);
   }
   return rec;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "t3tune/control/controller.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rollout.hpp"
@@ -54,14 +55,15 @@ volatile double g_sink = 0.0;
 
 // The RHS alone, on states and times like a rollout's (t advancing by dt / 2, the RK4 stage spacing).
 double IsolatedRhsSeconds(int repeats) {
-  const ChainedPlant plant;
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const ErrorDynamics dynamics(plant, *CaseStudyReferencePtr());
   const int n = 2000000;
   const double u[2] = {0.3, -0.1};
   const double t = MinTime(repeats, [&] {
     double x[4] = {0.1, 0.0, 0.2, 1.0}, dx[4];
     double acc = 0.0;
     for (int k = 0; k < n; ++k) {
-      ErrorDynamics(plant, 5e-4 * (k % 20000), x, u, 0.0, dx);
+      dynamics(5e-4 * (k % 20000), x, u, 0.0, dx);
       acc += dx[2];
       x[2] = 0.2 + 1e-9 * dx[2];
     }
@@ -73,14 +75,16 @@ double IsolatedRhsSeconds(int repeats) {
 double ControllerStepSeconds(const ControllerConfig& c, int repeats) {
   ControllerState st(c);
   ControllerWorkspace ws(c);
-  const ChainedPlant plant;
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const ErrorDynamics dynamics(plant, *CaseStudyReferencePtr());
   const int n = 200000;
   const double t = MinTime(repeats, [&] {
     st.Reset(c);
     for (int k = 0; k < n; ++k) {
       ControllerInput in;
       in.t = 1e-3 * (k % 10000);
-      in.ref = Reference::Sample(plant, in.t, 1.0);
+      const double z3d = 1.0;
+      in.ref = CaseStudyReferencePtr()->Sample(in.t, &z3d, plant);
       in.z[0] = in.ref.zd[0] + 0.5;
       in.z[1] = in.ref.zd[1] + 0.01;
       in.z[2] = in.ref.zd[2] + 0.3 * std::sin(1e-3 * k);

@@ -21,3 +21,14 @@ target_compile_options(closed_loop_example PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${T
 target_compile_definitions(closed_loop_example PRIVATE
   T3TUNE_EXAMPLE_PARAMS="${T3TUNE_EXAMPLE_GENERATED}/case_study_params.json")
 target_link_libraries(closed_loop_example PRIVATE t3tune m)
+
+# custom_parts_example: one's own plant, path, controller and cost term through the library's interfaces
+# (docs/library.md); linked against the library alone, as an installed consumer would.
+add_executable(custom_parts_example custom_parts_example.cpp)
+set_target_properties(custom_parts_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+target_compile_options(custom_parts_example PRIVATE ${T3TUNE_WARNINGS})
+target_link_libraries(custom_parts_example PRIVATE t3tune)
+if(T3TUNE_BUILD_TESTS)
+  add_test(NAME custom_parts_example COMMAND custom_parts_example)
+  add_test(NAME closed_loop_example COMMAND closed_loop_example)
+endif()

@@ -8,6 +8,7 @@
 
 #include "case_study.h"  // generated: case_study_init, case_study_step, case_study_state, ...
 #include "t3tune/deploy/parameter_file.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/metrics.hpp"
 #include "t3tune/sim/rk4.hpp"
@@ -17,27 +18,28 @@ int main() {
   using namespace t3tune;
   const ControllerConfig config = LoadParameterFile(T3TUNE_EXAMPLE_PARAMS);  // what the C code was made from
   const Scenario scenario;                                                   // the case study, T = 10 s
-  const ChainedPlant plant{scenario.function, scenario.disturbance};
+  const UnknownDynamics& plant = *scenario.plant;
+  const ErrorDynamics dynamics(plant, *scenario.reference);
 
   // The deployed controller: one state, initialised once, stepped every Ts with the measurement and reference.
   case_study_state state;
   case_study_init(&state);
   MetricsAccumulator metrics(scenario.ts);
-  double x[kErrorStateSize] = {scenario.initial_error[0], scenario.initial_error[1], scenario.initial_error[2], 0.0};
+  double x[kCaseStudyLoopSize] = {scenario.initial_error[0], scenario.initial_error[1], scenario.initial_error[2], 0.0};
   for (int k = 0; k <= scenario.NumSteps(); ++k) {
     const double t = k * scenario.ts;
-    const ReferenceSample r = Reference::Sample(plant, t, x[3]);
+    const ReferenceSample r = CaseStudyReferencePtr()->Sample(t, &x[3], plant);
     const case_study_reference ref = {{r.zd[0], r.zd[1], r.zd[2]}, {r.zd_dot[0], r.zd_dot[1], r.zd_dot[2]},
                                       {r.ud[0], r.ud[1]},         {r.ud_dot[0], r.ud_dot[1]}};
     const double z[3] = {r.zd[0] + x[0], r.zd[1] + x[1], r.zd[2] + x[2]};  // no measurement noise here
     double u[2];
     case_study_output parts;
     case_study_step(&state, t, z, &ref, u, &parts);
-    metrics.AddSample(x, parts.fhat, plant.FDifference(r.zd, x) + plant.D(t));
+    metrics.AddSample(x, parts.fhat, dynamics.Delta(t, r.zd, x, u) + dynamics.Disturbance(t, r.zd, x));
     if (k == scenario.NumSteps()) break;
     metrics.AddInput(u, parts.saturated != 0);
-    auto rhs = [&](double tt, const double* xx, double* dx) { ErrorDynamics(plant, tt, xx, u, 0.0, dx); };
-    Rk4Step<kErrorStateSize>(rhs, t, scenario.ts, x);
+    auto rhs = [&](double tt, const double* xx, double* dx) { dynamics(tt, xx, u, 0.0, dx); };
+    Rk4Step<kCaseStudyLoopSize>(rhs, t, scenario.ts, x);
   }
   const RolloutMetrics c = metrics.Finish();
 

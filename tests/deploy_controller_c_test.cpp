@@ -23,6 +23,7 @@
 #include "t3tune/deploy/c_toolchain.hpp"
 #include "t3tune/deploy/compiled_c_code.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/noise.hpp"
 #include "t3tune/dynamics/reference.hpp"
@@ -321,9 +322,10 @@ struct LoopOptions {
 // finite or above the divergence bound, or whose controller output is not finite (the paper preset diverges).
 int RunLoop(const ControllerConfig& config, const LoopOptions& o,
             const std::function<ControllerOutput(const ControllerInput&, const double* e)>& controller) {
-  const ChainedPlant plant{PlantFunction::kCaseStudy, Disturbance::kCaseStudy};
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const ErrorDynamics dynamics(plant, *CaseStudyReferencePtr());
   GaussianNoise measurement(2, o.measurement_variance), process(1, o.process_variance);
-  double x[kErrorStateSize] = {1.0, 0.0, 1.0, 0.0};
+  double x[kCaseStudyLoopSize] = {1.0, 0.0, 1.0, 0.0};
   const int n = static_cast<int>(std::lround(o.t_final / config.ts));
   for (int k = 0; k <= n; ++k) {
     const double t = k * config.ts;
@@ -331,13 +333,13 @@ int RunLoop(const ControllerConfig& config, const LoopOptions& o,
     if (!std::isfinite(norm_e) || !std::isfinite(x[3]) || norm_e > 1e4) return k;
     ControllerInput in;
     in.t = t;
-    in.ref = Reference::Sample(plant, t, x[3]);
+    in.ref = CaseStudyReferencePtr()->Sample(t, &x[3], plant);
     for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + x[i] + measurement.Next();
     const ControllerOutput out = controller(in, x);
     if (!std::isfinite(out.u[0]) || !std::isfinite(out.u[1]) || !std::isfinite(out.fhat)) return k + 1;
     const double w = process.Next();
-    auto rhs = [&](double tt, const double* xx, double* dx) { ErrorDynamics(plant, tt, xx, out.u, w, dx); };
-    Rk4Step<kErrorStateSize>(rhs, t, config.ts, x);
+    auto rhs = [&](double tt, const double* xx, double* dx) { dynamics(tt, xx, out.u, w, dx); };
+    Rk4Step<kCaseStudyLoopSize>(rhs, t, config.ts, x);
   }
   return n + 1;
 }
@@ -482,13 +484,14 @@ TEST(DeployControllerC, ReplaysTheSimulatorsOwnTrajectory) {
     ASSERT_EQ(trajectory.rows.size(), static_cast<size_t>(scenario.NumSteps() + 1));
     const Compiled c = Build(config, std::string("replay_") + preset);
     c.lib->Init();
-    const ChainedPlant plant{scenario.function, scenario.disturbance};
+    const UnknownDynamics& plant = *scenario.plant;
+  const ErrorDynamics dynamics(plant, *scenario.reference);
     double worst = 0.0;
     int failures = 0;
     for (const TrajectoryRow& row : trajectory.rows) {
       ControllerInput in;
       in.t = row.t;
-      in.ref = Reference::Sample(plant, row.t, row.zd[2]);
+      in.ref = CaseStudyReferencePtr()->Sample(row.t, &row.zd[2], plant);
       for (int i = 0; i < 3; ++i) in.z[i] = row.z[i];
       std::string bad;
       worst = std::max(worst, CompareOutputs(c.lib->Step(in), row.out, &bad));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/open_loop.hpp"
 #include "t3tune/sim/rk4.hpp"
 
@@ -36,7 +37,7 @@ void Inputs(double t_final, double step, std::vector<double>* t, std::vector<dou
 
 // CVODE (adaptive, reinitialised at each sample) and RK4 (dt = 1e-3) agree to 1e-6 on the case study in open loop.
 TEST(OpenLoop, CvodeAndRk4Agree) {
-  ChainedPlant plant;
+  const UnknownDynamics& plant = *CaseStudyPlant();
   std::vector<double> t, u1, u2;
   Inputs(10.0, 0.05, &t, &u1, &u2);
   const double z0[3] = {1.0, 0.0, 1.0};
@@ -63,7 +64,7 @@ TEST(OpenLoop, CvodeAndRk4Agree) {
 // z3' = z3 + h(t) is linear, so z3(t_k+1) = e^H z3(t_k) + int_0^H e^(H-s) h(t_k + s) ds, the integral by
 // 20-point Gauss-Legendre on each interval (h is smooth there, so this is exact to rounding).
 TEST(OpenLoop, ReplayMatchesIndependentSolution) {
-  ChainedPlant plant;
+  const UnknownDynamics& plant = *CaseStudyPlant();
   std::vector<double> t, u1, u2;
   Inputs(5.0, 0.1, &t, &u1, &u2);
   const double z0[3] = {1.0, 0.0, 1.0};
@@ -117,7 +118,7 @@ TEST(OpenLoop, ReplayMatchesIndependentSolution) {
 }
 
 TEST(OpenLoop, RejectsBadArguments) {
-  ChainedPlant plant;
+  const UnknownDynamics& plant = *CaseStudyPlant();
   const double z0[3] = {0, 0, 0};
   EXPECT_THROW(SimulateOpenLoop(plant, z0, {0.0, 1.0}, {0.0}, {0.0, 0.0}, OpenLoopOptions()), std::invalid_argument);
   EXPECT_THROW(SimulateOpenLoop(plant, z0, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, OpenLoopOptions()),

@@ -8,6 +8,7 @@
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
 #include "t3tune/core/csv_table.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/open_loop.hpp"
 
 namespace t3tune {
@@ -40,7 +41,7 @@ TEST(ReplayCommand, MatchesTheLibraryAndCvode) {
   ASSERT_EQ(z.NumRows(), 41u);
   const double z0[3] = {1.0, 0.0, 1.0};
   const OpenLoopResult r =
-      SimulateOpenLoop(ChainedPlant(), z0, u.Column("t", ""), u.Column("u1", ""), u.Column("u2", ""), OpenLoopOptions());
+      SimulateOpenLoop(*CaseStudyPlant(), z0, u.Column("t", ""), u.Column("u1", ""), u.Column("u2", ""), OpenLoopOptions());
   for (size_t k = 0; k < z.NumRows(); ++k) {
     EXPECT_EQ(z.Column("z3", "")[k], r.z[k][2]);
   }

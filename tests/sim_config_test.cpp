@@ -3,6 +3,7 @@
 #include <string>
 
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/io/sim_config.hpp"
 
 namespace t3tune {
@@ -32,8 +33,10 @@ TEST(SimConfig, ReadsEveryKey) {
   const SimConfig c = ReadSimConfig(kDir + "/full.yaml");
   const Scenario& s = c.scenario;
   EXPECT_EQ(s.initial_error[1], -0.25);
-  EXPECT_EQ(s.function, PlantFunction::kMild);
-  EXPECT_EQ(s.disturbance, Disturbance::kZero);
+  const auto* plant = dynamic_cast<const BuiltinPlant*>(s.plant.get());
+  ASSERT_NE(plant, nullptr);
+  EXPECT_EQ(plant->plant().function, PlantFunction::kMild);
+  EXPECT_EQ(plant->plant().disturbance, Disturbance::kZero);
   EXPECT_EQ(s.process_noise_variance, 0.05);
   EXPECT_EQ(s.process_seed, 3u);
   EXPECT_EQ(s.measurement_seed, 4u);
@@ -61,12 +64,13 @@ TEST(SimConfig, ReadsEveryKey) {
 
 TEST(SimConfig, ErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf("scenario: {t_final: 1, integrater: rk4}"),
-            "c.yaml: scenario.integrater: unknown key (allowed: cvode, disturbance, divergence_bound, dt, "
-            "initial_error, integrator, measurement_noise, plant, process_noise, t_final, ts)");
+            "c.yaml: scenario.integrater: unknown key (allowed: actuator_time_constant, cvode, disturbance, "
+            "divergence_bound, dt, initial_error, initial_pose, initial_state, integrator, measurement_noise, plant, "
+            "process_noise, reference, t_final, ts)");
   EXPECT_EQ(ErrorOf("scenario: {t_final: ten}"), "c.yaml: scenario.t_final: expected a number, got 'ten'");
   EXPECT_EQ(ErrorOf("scenario: {t_final: -1}"), "c.yaml: scenario.t_final: -1 out of range (must be > 0)");
   EXPECT_EQ(ErrorOf("scenario: {plant: cubic}"),
-            "c.yaml: scenario.plant: 'cubic' is not one of case_study, mild, zero");
+            "c.yaml: scenario.plant: 'cubic' is not one of case_study, expression, mild, model, zero");
   EXPECT_EQ(ErrorOf("scenario: {initial_error: [1, 2]}"), "c.yaml: scenario.initial_error: expected a list of 3 numbers");
   EXPECT_EQ(ErrorOf("scenario: {ts: 0.0015, t_final: 3}"),
             "c.yaml: scenario: Scenario::ts = 0.0015 is not a multiple of dt = 0.001");

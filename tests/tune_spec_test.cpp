@@ -1,6 +1,8 @@
 // Tuning spec files: what a valid spec resolves to, and the one-line errors of malformed ones.
 #include <gtest/gtest.h>
 
+#include "t3tune/dynamics/builtin_plant.hpp"
+
 #include <string>
 
 #include "t3tune/core/input_error.hpp"
@@ -107,11 +109,13 @@ checkpoint_interval_seconds: 3
     const Scenario& sc = s.scenarios[i].config.scenario;
     EXPECT_EQ(s.scenarios[i].name, names[i]);
     EXPECT_EQ(sc.initial_error[0], e0[i]) << i;
-    EXPECT_EQ(sc.disturbance, d[i]) << i;
+    const auto* plant = dynamic_cast<const BuiltinPlant*>(sc.plant.get());
+    ASSERT_NE(plant, nullptr);
+    EXPECT_EQ(plant->plant().disturbance, d[i]) << i;
     EXPECT_EQ(sc.t_final, 4.0);
     EXPECT_EQ(sc.measurement_noise_variance, 0.1);  // nested maps merge: the list entry kept base's variance
     EXPECT_EQ(sc.measurement_seed, i == 4 ? 9u : 5u);
-    EXPECT_EQ(sc.function, i == 4 ? PlantFunction::kMild : PlantFunction::kCaseStudy);
+    EXPECT_EQ(plant->plant().function, i == 4 ? PlantFunction::kMild : PlantFunction::kCaseStudy);
     EXPECT_EQ(s.scenarios[i].config.controller.ts, sc.ts);
   }
 }

@@ -1,4 +1,5 @@
 // t3tune replay --inputs U.csv [--config C] --out O.csv
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -38,9 +39,20 @@ void RunReplay(const ReplayOptions& o) {
   opt.dt = s.dt;
   opt.rtol = s.cvode_rtol;
   opt.atol = s.cvode_atol;
-  const ChainedPlant plant{s.function, s.disturbance};
-  // z(0) = zd(0) + e(0) with zd(0) = 0 (SPEC section 1).
-  const OpenLoopResult r = SimulateOpenLoop(plant, s.initial_error, t, u1, u2, opt);
+  // z(0): the logged first state when the inputs file has z1, z2, z3 (then the output is compared with the
+  // log: "does my model reproduce my log?"), else the scenario's start (its initial_state, or zd(0) + e(0)).
+  const bool logged = in.FindColumn("z1") >= 0 && in.FindColumn("z2") >= 0 && in.FindColumn("z3") >= 0;
+  double z0[3];
+  if (logged) {
+    for (int i = 0; i < 3; ++i) z0[i] = in.Column(std::string("z") + char('1' + i), o.inputs_path)[0];
+  } else {
+    const std::array<double, 3> e0 = s.InitialError();
+    double ref_states[kMaxReferenceStates] = {}, zd[3], ud[2];
+    s.reference->InitialStates(ref_states);
+    s.reference->Kinematics(0.0, ref_states, zd, ud);
+    for (int i = 0; i < 3; ++i) z0[i] = zd[i] + e0[i];
+  }
+  const OpenLoopResult r = SimulateOpenLoop(*s.plant, z0, t, u1, u2, opt);
   CsvTable out;
   std::vector<double> tt(t.begin(), t.begin() + static_cast<long>(r.z.size())), z1, z2, z3;
   for (const auto& z : r.z) {
@@ -58,6 +70,16 @@ void RunReplay(const ReplayOptions& o) {
   WriteCsvAtomic(o.out_path, out);
   std::printf("t3tune replay: %zu samples, %s, %ld right-hand-side evaluations; wrote %s\n", r.z.size(),
               IntegratorToString(s.integrator), r.rhs_evaluations, o.out_path.c_str());
+  if (logged) {
+    std::printf("t3tune replay: RMSE against the logged states:");
+    for (int i = 0; i < 3; ++i) {
+      const std::vector<double>& z = in.Column(std::string("z") + char('1' + i), o.inputs_path);
+      double sum = 0.0;
+      for (size_t k = 0; k < r.z.size(); ++k) sum += (r.z[k][i] - z[k]) * (r.z[k][i] - z[k]);
+      std::printf(" z%d %.4g", i + 1, std::sqrt(sum / static_cast<double>(r.z.size())));
+    }
+    std::printf("\n");
+  }
 }
 
 }  // namespace
@@ -69,10 +91,12 @@ void AddReplayCommand(CLI::App& app) {
       "Example:\n  t3tune replay --inputs inputs.csv --out states.csv\n"
       "inputs.csv has columns t,u1,u2 (increasing t; u held until the next row). Without --config: the\n"
       "case-study plant with d, no noise, z(0) = [1, 0, 1], RK4 with dt = 1e-3. The output has t,z1,z2,z3 at each\n"
-      "input time.");
+      "input time. When inputs.csv also has z1,z2,z3 (a robot's log), z(0) is its first row and the RMSE\n"
+      "against the logged states is printed: with `plant: {kind: model, file: M.json}` in the config this\n"
+      "answers whether an identified model reproduces the log.");
   cmd->add_option("--inputs", opts->inputs_path, "CSV with t,u1,u2")->required();
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML): scenario.plant, disturbance, "
-                                                 "initial_error, integrator, dt, cvode");
+                                                 "initial_error / initial_state, integrator, dt, cvode");
   cmd->add_option("--out", opts->out_path, "Output CSV")->required();
   cmd->callback([opts] { RunReplay(*opts); });
 }

@@ -31,6 +31,12 @@ void RunSimulate(const SimulateOptions& o) {
     // controller; a plain {"gains": {...}} object only sets those gains.
     const nlohmann::json j = ReadJsonFile(o.params_path);
     const bool tuned = j.is_object() && j.value("format", "") == kTunedFileFormat;
+    // A tuned result carries the scenario it was tuned on (its first member): without --config, simulate
+    // runs that plant and reference instead of the case study.
+    if (tuned && o.config_path.empty() && j.contains("scenario")) {
+      config.scenario = ParseSimConfig(nlohmann::json{{"scenario", j.at("scenario")}}.dump(),
+                                       o.params_path + ": scenario", "").scenario;
+    }
     if (IsParameterFile(j) || tuned) {
       config.controller = (tuned ? ParameterFileFromTunedJson(j, o.params_path)
                                  : ParameterFileFromJson(j, o.params_path)).controller;
@@ -60,6 +66,8 @@ void RunSimulate(const SimulateOptions& o) {
                             {"diverged_time", r.diverged_time},
                             {"samples", m.samples},
                             {"rhs_evaluations", r.rhs_evaluations},
+                            {"model_extrapolation", r.model_extrapolation < 0.0 ? nlohmann::json(nullptr)
+                                                                                : nlohmann::json(r.model_extrapolation)},
                             {"preset", ControllerPresetToString(config.controller.preset)},
                             {"integrator", IntegratorToString(config.scenario.integrator)},
                             {"scenario", ScenarioToJson(config.scenario)},
@@ -73,6 +81,10 @@ void RunSimulate(const SimulateOptions& o) {
               "total_variation %.4g  final_error %.4g\n",
               m.tracking_rmse, m.estimation_rmse, m.energy, m.peak_u, 100.0 * m.saturated_fraction, m.total_variation,
               m.final_error);
+  if (r.model_extrapolation >= 0.0) {
+    std::printf("  model plant: %.1f %% of its evaluations outside the model's training range (clamped)\n",
+                100.0 * r.model_extrapolation);
+  }
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", o.out_dir.c_str(), o.out_dir.c_str());
 }
 
@@ -85,7 +97,9 @@ void AddSimulateCommand(CLI::App& app) {
       "Examples:\n  t3tune simulate --out runs/sim                  # case study, default preset, T = 10 s\n"
       "  t3tune simulate --preset paper --out runs/paper\n"
       "  t3tune simulate --config tests/data/configs/noisy.yaml --params tuned.json --out runs/tuned\n"
-      "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, ...) and DIR/summary.json.\n"
+      "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, the pose x, y, theta and\n"
+      "v, omega, the reference's xd, yd, thetad) and DIR/summary.json. A tuned.json given to --params brings\n"
+      "the scenario it was tuned on (plant, reference, ts) unless --config is given.\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML; see docs/simulator.md)");
   cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");

@@ -2,22 +2,18 @@
 
 namespace t3tune {
 
-ReferenceSample Reference::Sample(const ChainedPlant& plant, double t, double z3d) {
+ReferenceSample CaseStudyReference::Sample(double t, const double* s, const UnknownDynamics& plant) const {
   ReferenceSample r;
-  r.ud[0] = U1d(t);
-  r.ud[1] = U2d(t);
+  Kinematics(t, s, r.zd, r.ud);
   r.ud_dot[0] = -5.0 * r.ud[0];
   r.ud_dot[1] = -2.0 * r.ud[1];
-  r.zd[0] = Z1d(t);
-  r.zd[1] = Z2d(t);
-  r.zd[2] = z3d;
   r.zd_dot[0] = r.ud[0];
   r.zd_dot[1] = r.ud[1];
-  r.zd_dot[2] = Z3dDot(plant, t, z3d);
+  StateDerivative(t, s, r.zd, r.ud, plant, &r.zd_dot[2]);
   return r;
 }
 
-double Reference::CaseStudyZ3d(double t) {
+double CaseStudyReference::CaseStudyZ3d(double t) {
   // z3d' = z3d + g(t), g = z1d + z2d^2 + z2d u1d = 0.45 - 0.5 e^{-2t} + 0.25 e^{-4t} + 0.3 e^{-5t} - 0.5 e^{-7t}.
   static const double kCoef[5] = {0.45, -0.5, 0.25, 0.3, -0.5};
   static const double kRate[5] = {0.0, 2.0, 4.0, 5.0, 7.0};
@@ -25,6 +21,11 @@ double Reference::CaseStudyZ3d(double t) {
   double z = 0.0;
   for (int j = 0; j < 5; ++j) z += kCoef[j] * (et - std::exp(-kRate[j] * t)) / (1.0 + kRate[j]);
   return z;
+}
+
+const ReferencePtr& CaseStudyReferencePtr() {
+  static const ReferencePtr reference = std::make_shared<CaseStudyReference>();
+  return reference;
 }
 
 }  // namespace t3tune

@@ -98,7 +98,7 @@ IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& 
       d.runs.back().end = sample + 1;
       for (const auto* c : cols) d.x.push_back((*c)[k]);
       if (error_frame) {
-        const double u1d = Reference::U1d(t[k]);
+        const double u1d = CaseStudyReference::U1d(t[k]);
         d.y.push_back(z3s.derivative[local] - (*e2)[k] * u1d - z2[k] * (u1[k] - u1d));
       } else {
         d.y.push_back(z3s.derivative[local] - z2[k] * u1[k]);

@@ -7,84 +7,15 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/dynamics/path_reference.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "t3tune/io/scenario_registry.hpp"
+#include "t3tune/io/yaml_node.hpp"
 
 namespace t3tune {
 namespace {
 
-// A YAML node with its dotted key path and the file name, for one-line errors.
-struct Node {
-  const YAML::Node& node;
-  std::string path;
-  const std::string& source;
-
-  [[noreturn]] void Fail(const std::string& what) const { throw InputError::AtKey(source, path, what); }
-
-  void CheckKeys(const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) Fail("expected a mapping");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (allowed.count(key) == 0) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw InputError::AtKey(source, path.empty() ? key : path + "." + key, "unknown key (allowed: " + list + ")");
-      }
-    }
-  }
-  std::string Child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
-
-  double Number() const {
-    if (!node.IsScalar()) Fail("expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail("expected a number, got '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) Fail("expected a finite number");
-    return v;
-  }
-  double Positive() const {
-    const double v = Number();
-    if (!(v > 0.0)) Fail(FormatDouble(v) + " out of range (must be > 0)");
-    return v;
-  }
-  double NonNegative() const {
-    const double v = Number();
-    if (!(v >= 0.0)) Fail(FormatDouble(v) + " out of range (must be >= 0)");
-    return v;
-  }
-  std::uint64_t Seed() const {
-    const double v = Number();
-    if (v < 0.0 || v != std::floor(v) || v > 9.007199254740992e15) Fail("expected a non-negative integer seed");
-    return static_cast<std::uint64_t>(v);
-  }
-  bool Bool() const {
-    if (!node.IsScalar()) Fail("expected true or false");
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail("expected true or false, got '" + node.Scalar() + "'");
-    }
-  }
-  std::string String() const {
-    if (!node.IsScalar()) Fail("expected a string");
-    return node.Scalar();
-  }
-  template <typename E>
-  E Enum(bool (*parse)(const std::string&, E*), const char* choices) const {
-    E e;
-    const std::string s = String();
-    if (!parse(s, &e)) Fail("'" + s + "' is not one of " + choices);
-    return e;
-  }
-};
-
-template <typename F>
-void ForKey(const Node& parent, const char* key, F f) {
-  const YAML::Node child = parent.node[key];
-  if (child) f(Node{child, parent.Child(key), parent.source});
-}
+using Node = YamlNode;
 
 void ReadNoise(const Node& n, double* variance, std::uint64_t* seed) {
   n.CheckKeys({"variance", "seed"});
@@ -92,15 +23,46 @@ void ReadNoise(const Node& n, double* variance, std::uint64_t* seed) {
   ForKey(n, "seed", [&](const Node& c) { *seed = c.Seed(); });
 }
 
-void ReadScenario(const Node& n, Scenario* s) {
-  n.CheckKeys({"initial_error", "plant", "disturbance", "process_noise", "measurement_noise", "t_final", "ts", "dt",
-               "integrator", "cvode", "divergence_bound"});
-  ForKey(n, "initial_error", [&](const Node& c) {
-    if (!c.node.IsSequence() || c.node.size() != 3) c.Fail("expected a list of 3 numbers");
-    for (int i = 0; i < 3; ++i) s->initial_error[i] = Node{c.node[i], c.path + "[" + std::to_string(i) + "]", c.source}.Number();
+void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
+  n.CheckKeys({"initial_error", "initial_state", "initial_pose", "plant", "disturbance", "reference",
+               "actuator_time_constant", "process_noise", "measurement_noise", "t_final", "ts", "dt", "integrator",
+               "cvode", "divergence_bound"});
+  int starts = 0;
+  for (const char* key : {"initial_error", "initial_state", "initial_pose"}) starts += n.node[key] ? 1 : 0;
+  if (starts > 1) n.Fail("give one of initial_error, initial_state, initial_pose");
+  ScenarioContext context;
+  context.base_dir = base_dir;
+  ForKey(n, "disturbance", [&](const Node& c) {
+    context.builtin_disturbance = c.Enum(&StringToDisturbance, "case_study, zero");
+    context.disturbance_given = true;
   });
-  ForKey(n, "plant", [&](const Node& c) { s->function = c.Enum(&StringToPlantFunction, "case_study, mild, zero"); });
-  ForKey(n, "disturbance", [&](const Node& c) { s->disturbance = c.Enum(&StringToDisturbance, "case_study, zero"); });
+  const ScenarioRegistry& registry = ScenarioRegistry::Instance();
+  s->plant = CaseStudyPlant();
+  if (context.disturbance_given) s->plant = std::make_shared<BuiltinPlant>(ChainedPlant{PlantFunction::kCaseStudy, context.builtin_disturbance});
+  ForKey(n, "plant", [&](const Node& c) { s->plant = registry.MakePlant(c, context); });
+  ForKey(n, "reference", [&](const Node& c) { s->reference = registry.MakeReference(c, context); });
+  ForKey(n, "initial_error", [&](const Node& c) {
+    const std::array<double, 3> e = c.Numbers<3>();
+    s->initial_is_state = false;
+    for (int i = 0; i < 3; ++i) s->initial_error[i] = e[i];
+  });
+  ForKey(n, "initial_state", [&](const Node& c) { s->SetInitialState(c.Numbers<3>()); });
+  ForKey(n, "initial_pose", [&](const Node& c) {
+    c.CheckKeys({"x", "y", "theta"});
+    Pose pose;
+    ForKey(c, "x", [&](const Node& v) { pose.x = v.Number(); });
+    ForKey(c, "y", [&](const Node& v) { pose.y = v.Number(); });
+    ForKey(c, "theta", [&](const Node& v) { pose.theta = v.Number(); });
+    std::string why;
+    if (!s->SetInitialPose(pose, &why)) c.Fail(why);
+  });
+  ForKey(n, "actuator_time_constant", [&](const Node& c) {
+    const std::array<double, 2> tau = c.Numbers<2>();
+    for (int i = 0; i < 2; ++i) {
+      if (!(tau[i] >= 0.0)) c.Element(static_cast<size_t>(i)).Fail("must be >= 0 (0: no lag)");
+      s->actuator_time_constant[i] = tau[i];
+    }
+  });
   ForKey(n, "process_noise", [&](const Node& c) { ReadNoise(c, &s->process_noise_variance, &s->process_seed); });
   ForKey(n, "measurement_noise",
          [&](const Node& c) { ReadNoise(c, &s->measurement_noise_variance, &s->measurement_seed); });
@@ -116,6 +78,15 @@ void ReadScenario(const Node& n, Scenario* s) {
   ForKey(n, "divergence_bound", [&](const Node& c) { s->divergence_bound = c.Positive(); });
   std::string why;
   if (!s->IsValid(&why)) n.Fail(why);
+  // A path must stay away from its chart's singularity over the whole horizon (checked now, not mid-tuning).
+  if (const auto* path = dynamic_cast<const PathReference*>(s->reference.get())) {
+    const double t_bad = path->FindSingularity(s->t_final, std::min(s->ts, 1e-2));
+    if (t_bad >= 0.0) {
+      Node{n.node["reference"], n.Child("reference"), n.source}.Fail(
+          std::string("the path is singular in the ") + path->Chart().Name() + "-chart at t = " + FormatDouble(t_bad) +
+          " s (ud1 = " + (&path->Chart() == &XChart() ? "x'" : "theta'") + " is about 0 there; use the other chart)");
+    }
+  }
 }
 
 std::string Dir(const std::string& base_dir, const std::string& path) {
@@ -208,7 +179,7 @@ SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source
   if (root.IsNull()) return c;
   const Node top{root, "", source};
   top.CheckKeys({"scenario", "controller"});
-  ForKey(top, "scenario", [&](const Node& n) { ReadScenario(n, &c.scenario); });
+  ForKey(top, "scenario", [&](const Node& n) { ReadScenario(n, base_dir, &c.scenario); });
   ForKey(top, "controller", [&](const Node& n) { ReadController(n, base_dir, preset_override, &c.controller); });
   c.controller.ts = c.scenario.ts;
   std::string why;
@@ -240,9 +211,15 @@ void ApplyGainsJson(const nlohmann::json& j, const std::string& source, Controll
 }
 
 nlohmann::json ScenarioToJson(const Scenario& s) {
-  return {{"initial_error", {s.initial_error[0], s.initial_error[1], s.initial_error[2]}},
-          {"plant", PlantFunctionToString(s.function)},
-          {"disturbance", DisturbanceToString(s.disturbance)},
+  // A built-in plant is written as its two names (the format before plants had kinds, so a case-study
+  // result keeps its bytes); every other plant as its block.
+  nlohmann::json plant = s.plant->Describe(), disturbance;
+  if (dynamic_cast<const BuiltinPlant*>(s.plant.get()) != nullptr) {
+    disturbance = plant.at("disturbance");
+    plant = plant.at("kind");
+  }
+  nlohmann::json j = {
+          {"plant", plant},
           {"process_noise", {{"variance", s.process_noise_variance}, {"seed", s.process_seed}}},
           {"measurement_noise", {{"variance", s.measurement_noise_variance}, {"seed", s.measurement_seed}}},
           {"t_final", s.t_final},
@@ -251,6 +228,15 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
           {"integrator", IntegratorToString(s.integrator)},
           {"cvode", {{"rtol", s.cvode_rtol}, {"atol", s.cvode_atol}}},
           {"divergence_bound", s.divergence_bound}};
+  if (!disturbance.is_null()) j["disturbance"] = disturbance;
+  if (s.initial_is_state) {
+    j["initial_state"] = {s.initial_state[0], s.initial_state[1], s.initial_state[2]};
+  } else {
+    j["initial_error"] = {s.initial_error[0], s.initial_error[1], s.initial_error[2]};
+  }
+  if (s.reference != CaseStudyReferencePtr()) j["reference"] = s.reference->Describe();
+  if (s.HasActuatorLag()) j["actuator_time_constant"] = {s.actuator_time_constant[0], s.actuator_time_constant[1]};
+  return j;
 }
 
 nlohmann::json ControllerSettingsToJson(const ControllerConfig& c) {

@@ -13,19 +13,21 @@ namespace t3tune {
 namespace {
 
 struct PlantRhs {
-  const ChainedPlant* plant;
+  const UnknownDynamics* plant;
   double u[2];
   long evaluations;
   void operator()(double t, const double* z, double* dz) {
     ++evaluations;
-    plant->Derivative(z, u, t, 0.0, dz);
+    dz[0] = u[0];
+    dz[1] = u[1];
+    dz[2] = plant->F(z, t, u) + z[1] * u[0] + plant->D(t, z) + 0.0;
   }
   static void Call(double t, const double* z, double* dz, void* self) { (*static_cast<PlantRhs*>(self))(t, z, dz); }
 };
 
 }  // namespace
 
-OpenLoopResult SimulateOpenLoop(const ChainedPlant& plant, const double* z0, const std::vector<double>& t,
+OpenLoopResult SimulateOpenLoop(const UnknownDynamics& shared_plant, const double* z0, const std::vector<double>& t,
                                 const std::vector<double>& u1, const std::vector<double>& u2,
                                 const OpenLoopOptions& options) {
   if (t.size() != u1.size() || t.size() != u2.size()) {
@@ -40,7 +42,8 @@ OpenLoopResult SimulateOpenLoop(const ChainedPlant& plant, const double* z0, con
   if (t.empty()) return r;
   r.z.reserve(t.size());
   double z[3] = {z0[0], z0[1], z0[2]};
-  PlantRhs rhs{&plant, {0.0, 0.0}, 0};
+  const std::unique_ptr<UnknownDynamics> plant = shared_plant.Clone();  // this call's own scratch
+  PlantRhs rhs{plant.get(), {0.0, 0.0}, 0};
   std::unique_ptr<CvodeStepper> cvode;
   if (options.integrator == Integrator::kCvode) cvode = std::make_unique<CvodeStepper>(3);
   r.z.push_back({z[0], z[1], z[2]});

@@ -7,7 +7,6 @@
 #include "cvode_stepper.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/noise.hpp"
-#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rk4.hpp"
 
 namespace t3tune {
@@ -15,32 +14,28 @@ namespace {
 
 // The held-input right-hand side shared by both integrators.
 struct HeldRhs {
-  const ChainedPlant* plant;
+  const ErrorDynamics* dynamics;
   double u[2];
   double w;
   long evaluations;
   void operator()(double t, const double* x, double* dx) {
     ++evaluations;
-    ErrorDynamics(*plant, t, x, u, w, dx);
+    (*dynamics)(t, x, u, w, dx);
   }
   static void Call(double t, const double* x, double* dx, void* self) { (*static_cast<HeldRhs*>(self))(t, x, dx); }
 };
+
+std::string Format(const char* fmt, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), fmt, a);
+  return buf;
+}
 
 std::string Format(const char* fmt, double a, double b) {
   char buf[160];
   std::snprintf(buf, sizeof(buf), fmt, a, b);
   return buf;
 }
-
-}  // namespace
-
-const char* RolloutStatusToString(RolloutStatus s) { return s == RolloutStatus::kOk ? "ok" : "diverged"; }
-
-RolloutWorkspace::RolloutWorkspace(const ControllerConfig& config) : state(config), controller(config) {}
-
-RolloutWorkspace::~RolloutWorkspace() = default;
-
-namespace {
 
 // Every number the step reports (a clipped u can be finite while an inner part is not): a trajectory row
 // is written only when all of them are, so trajectory.csv never holds inf or NaN.
@@ -53,18 +48,60 @@ bool AllFinite(const ControllerOutput& o) {
   return true;
 }
 
+// The project's controller given by (config, state, workspace) without owning them: what the tuner's
+// rollouts use, so that a rollout copies no config.
+class BorrowedFuzzySmcController final : public Controller {
+ public:
+  BorrowedFuzzySmcController(const ControllerConfig& config, ControllerState* state, ControllerWorkspace* ws)
+      : config_(config), state_(state), ws_(ws) {}
+  void Reset() override { state_->Reset(config_); }
+  ControllerOutput Step(const ControllerInput& in) override { return t3tune::Step(config_, in, state_, ws_); }
+  std::unique_ptr<Controller> Clone() const override { return std::make_unique<FuzzySmcController>(config_); }
+
+ private:
+  const ControllerConfig& config_;
+  ControllerState* state_;
+  ControllerWorkspace* ws_;
+};
+
 }  // namespace
+
+const char* RolloutStatusToString(RolloutStatus s) { return s == RolloutStatus::kOk ? "ok" : "diverged"; }
+
+LoopWorkspace::LoopWorkspace() = default;
+LoopWorkspace::~LoopWorkspace() = default;
+
+const UnknownDynamics& LoopWorkspace::PlantFor(const Scenario& scenario) {
+  if (scenario.plant.get() != source_.get() || plant_ == nullptr) {
+    source_ = scenario.plant;
+    plant_ = source_->Clone();
+  }
+  return *plant_;
+}
+
+RolloutWorkspace::RolloutWorkspace(const ControllerConfig& config) : state(config), controller(config) {}
+
+RolloutWorkspace::~RolloutWorkspace() = default;
 
 RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario, RolloutWorkspace* ws,
                        Trajectory* trajectory) {
-  std::string why;
-  if (!scenario.IsValid(&why)) throw std::invalid_argument(why);
   if (!ws->controller.Fits(config)) {
     throw std::invalid_argument("RolloutWorkspace was built for an estimator of another size");
   }
-  ControllerConfig const& c = config;
-  ws->state.Reset(c);
-  const ChainedPlant plant{scenario.function, scenario.disturbance};
+  BorrowedFuzzySmcController controller(config, &ws->state, &ws->controller);
+  return Simulate(&controller, scenario, ws, trajectory);
+}
+
+RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWorkspace* ws, Trajectory* trajectory) {
+  std::string why;
+  if (!scenario.IsValid(&why)) throw std::invalid_argument(why);
+  controller->Reset();
+  const UnknownDynamics& plant = ws->PlantFor(scenario);
+  plant.ResetStatistics();
+  const ReferenceTrajectory& reference = *scenario.reference;
+  const RobotChart& chart = reference.Chart();
+  const bool check_chart = reference.NumStates() == 0;  // a kinematic path: its pose is the robot's
+  const ErrorDynamics dynamics(plant, reference, scenario.actuator_time_constant);
   GaussianNoise process(scenario.process_seed, scenario.process_noise_variance);
   GaussianNoise measurement(scenario.measurement_seed, scenario.measurement_noise_variance);
   MetricsAccumulator acc(scenario.ts);
@@ -73,13 +110,16 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
     trajectory->Clear();
     trajectory->rows.reserve(static_cast<size_t>(scenario.NumSteps()) + 1);
   }
-  if (scenario.integrator == Integrator::kCvode && ws->cvode == nullptr) {
-    ws->cvode = std::make_unique<CvodeStepper>(kErrorStateSize);
+  const int size = dynamics.Size();
+  if (scenario.integrator == Integrator::kCvode && (ws->cvode == nullptr || ws->cvode->size() != size)) {
+    ws->cvode = std::make_unique<CvodeStepper>(size);
   }
-  if (ws->cvode != nullptr) ws->cvode->Reset();
+  if (scenario.integrator == Integrator::kCvode) ws->cvode->Reset();
 
-  double x[kErrorStateSize] = {scenario.initial_error[0], scenario.initial_error[1], scenario.initial_error[2], 0.0};
-  HeldRhs rhs{&plant, {0.0, 0.0}, 0.0, 0};
+  double x[kMaxLoopStateSize];
+  const std::array<double, 3> e0 = scenario.InitialError();
+  dynamics.InitialState(e0.data(), x);
+  HeldRhs rhs{&dynamics, {0.0, 0.0}, 0.0, 0};
   const int n = scenario.NumSteps();
   const int substeps = scenario.SubstepsPerSample();
   const double h = scenario.ts / substeps;
@@ -92,8 +132,10 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
   for (int k = 0; k <= n; ++k) {
     const double t = k * scenario.ts;
     const double norm_e = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (!std::isfinite(norm_e) || !std::isfinite(x[3])) {
-      fail(t, Format("non-finite state at t = %.6g%.0s", t, 0.0));
+    bool finite = std::isfinite(norm_e);
+    for (int i = 3; i < size; ++i) finite = finite && std::isfinite(x[i]);
+    if (!finite) {
+      fail(t, Format("non-finite state at t = %.6g", t));
       break;
     }
     if (norm_e > scenario.divergence_bound) {
@@ -102,14 +144,26 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
     }
     ControllerInput in;
     in.t = t;
-    in.ref = Reference::Sample(plant, t, x[3]);
-    for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + x[i] + measurement.Next();
-    const ControllerOutput out = Step(c, in, &ws->state, &ws->controller);
-    if (!AllFinite(out)) {
-      fail(t, Format("non-finite controller output at t = %.6g%.0s", t, 0.0));
+    in.ref = reference.Sample(t, x + 3, plant);
+    double z[3];
+    for (int i = 0; i < 3; ++i) z[i] = in.ref.zd[i] + x[i];
+    if (check_chart && !chart.InDomain(z)) {
+      fail(t, std::string("left the chart's domain ") + chart.DomainText() + Format(" at t = %.6g", t));
       break;
     }
-    const double truth = plant.FDifference(in.ref.zd, x) + plant.D(t);
+    for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + x[i] + measurement.Next();
+    const ControllerOutput out = controller->Step(in);
+    if (!AllFinite(out)) {
+      fail(t, Format("non-finite controller output at t = %.6g", t));
+      break;
+    }
+    double u_applied[2];
+    dynamics.Applied(x, rhs.u, u_applied);
+    const double truth = dynamics.Delta(t, in.ref.zd, x, u_applied) + dynamics.Disturbance(t, in.ref.zd, x);
+    if (!std::isfinite(truth)) {
+      fail(t, Format("non-finite plant value F + d at t = %.6g", t));
+      break;
+    }
     acc.AddSample(x, out.fhat, truth);
     if (trajectory != nullptr) {
       TrajectoryRow row;
@@ -117,10 +171,13 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
       for (int i = 0; i < 3; ++i) {
         row.zd[i] = in.ref.zd[i];
         row.e[i] = x[i];
-        row.z[i] = in.ref.zd[i] + x[i];
+        row.z[i] = z[i];
       }
       row.out = out;
       row.f_true = truth;
+      row.pose = chart.ChainedToPose(z);
+      row.pose_d = chart.ChainedToPose(in.ref.zd);
+      chart.ChainedToUnicycle(z, out.u, &row.v, &row.omega);
       trajectory->rows.push_back(row);
     }
     if (k == n) break;
@@ -130,7 +187,7 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
     rhs.u[1] = out.u[1];
     rhs.w = process.Next();
     if (scenario.integrator == Integrator::kRk4) {
-      for (int j = 0; j < substeps; ++j) Rk4Step<kErrorStateSize>(rhs, t + j * h, h, x);
+      for (int j = 0; j < substeps; ++j) Rk4Step(rhs, t + j * h, h, x, size);
     } else {
       std::string reason;
       if (!ws->cvode->Advance(&HeldRhs::Call, &rhs, t, (k + 1) * scenario.ts, scenario.cvode_rtol,
@@ -143,6 +200,7 @@ RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario,
   if (!result.diverged()) result.diverged_time = scenario.t_final;
   result.metrics = acc.Finish();
   result.rhs_evaluations = rhs.evaluations;
+  result.model_extrapolation = plant.ExtrapolationFraction();
   return result;
 }
 

@@ -64,6 +64,14 @@ CsvTable TrajectoryToCsv(const Trajectory& trajectory) {
   column("Fhat", [](size_t, const TrajectoryRow& r) { return r.out.fhat; });
   column("F_true", [](size_t, const TrajectoryRow& r) { return r.f_true; });
   column("saturated", [](size_t, const TrajectoryRow& r) { return r.out.saturated ? 1.0 : 0.0; });
+  column("x", [](size_t, const TrajectoryRow& r) { return r.pose.x; });
+  column("y", [](size_t, const TrajectoryRow& r) { return r.pose.y; });
+  column("theta", [](size_t, const TrajectoryRow& r) { return r.pose.theta; });
+  column("v", [](size_t, const TrajectoryRow& r) { return r.v; });
+  column("omega", [](size_t, const TrajectoryRow& r) { return r.omega; });
+  column("xd", [](size_t, const TrajectoryRow& r) { return r.pose_d.x; });
+  column("yd", [](size_t, const TrajectoryRow& r) { return r.pose_d.y; });
+  column("thetad", [](size_t, const TrajectoryRow& r) { return r.pose_d.theta; });
   return table;
 }
 

@@ -6,6 +6,8 @@ namespace t3tune {
 
 RolloutProblem::RolloutProblem(const TuningSpec& spec) : spec_(spec) {
   if (spec_.scenarios.empty()) throw std::invalid_argument("RolloutProblem: the spec has no scenarios");
+  cost_terms_.push_back(std::make_shared<WeightedMetricsCost>(spec_.weights));
+  cost_terms_.insert(cost_terms_.end(), spec_.extra_cost_terms.begin(), spec_.extra_cost_terms.end());
 }
 
 std::vector<TuningVariable> RolloutProblem::Variables() const {
@@ -60,7 +62,11 @@ ScenarioOutcome RolloutProblem::EvaluateScenario(const std::vector<double>& x, i
   slot.config = member.config.controller;
   for (size_t i = 0; i < x.size(); ++i) slot.config.gains.Set(spec_.variables[i].id, x[i]);
   const RolloutResult r = Simulate(slot.config, member.config.scenario, slot.workspace.get());
-  return Outcome(r, member.config.scenario, spec_.weights);
+  ScenarioOutcome o = Outcome(r, member.config.scenario, spec_.weights);
+  if (!o.diverged && cost_terms_.size() > 1) {
+    o.cost = TotalCost(cost_terms_, r, member.config.scenario, spec_.weights.max_finite_cost);
+  }
+  return o;
 }
 
 std::string RolloutProblem::Fingerprint() const {

@@ -31,6 +31,8 @@ nlohmann::json TunedParametersJson(const TuningSpec& spec, const TuneSummary& su
   return {{"format", kTunedFormat},
           {"gains", gains},
           {"controller", ControllerConfigToJson(problem.ControllerAt(summary.best.x, 0))},
+          // The ensemble's first member: its plant, reference, start and ts (simulate --params runs it).
+          {"scenario", ScenarioToJson(spec.scenarios[0].config.scenario)},
           {"provenance",
            {{"tool", "t3tune"},
             {"version", T3TUNE_VERSION},

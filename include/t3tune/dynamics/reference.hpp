@@ -1,35 +1,86 @@
-// The reference trajectory of SPEC section 1 (paper (3)/(62)):
-//   z1d' = u1d, z2d' = u2d, z3d' = F(zd) + z2d * u1d, u1d = exp(-5 t), u2d = exp(-2 t), zd(0) = 0.
-// z1d, z2d and the inputs have closed forms; z3d depends on F and is integrated alongside the error state
-// (it is its own state component, so its precision does not mix with the error's). For the case-study F,
-// CaseStudyZ3d gives the closed form used by tests.
+// A reference trajectory of the chained form: at each time t the sample zd, zd', ud, ud' (reference_sample.hpp)
+// the controller tracks, with zd1' = ud1, zd2' = ud2 and
+//   zd3' = zd2 ud1                (a kinematic path of the robot: every PathReference), or
+//   zd3' = F(zd, t) + zd2 ud1     (FollowsPlant(): the plant's own response to ud, the paper's case study).
+// A reference may carry states the simulator integrates beside the error (the case study's zd3 depends on F);
+// the simulator owns them, so one immutable reference serves every thread.
+//
+// Implementations: CaseStudyReference (below), PathReference (path_reference.hpp: line, lane_change, sinusoid,
+// circle, table); a library user derives their own.
 #pragma once
 
 #include <cmath>
+#include <limits>
+#include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/dynamics/plant.hpp"
 #include "t3tune/dynamics/reference_sample.hpp"
+#include "t3tune/dynamics/robot_chart.hpp"
 
 namespace t3tune {
 
-struct Reference {
+constexpr int kMaxReferenceStates = 2;
+
+class ReferenceTrajectory {
+ public:
+  virtual ~ReferenceTrajectory() = default;
+
+  // zd and ud at t, given the reference's integrated states s (what the simulator's right-hand side needs).
+  virtual void Kinematics(double t, const double* s, double* zd, double* ud) const = 0;
+  // The whole sample at t (what the controller receives).
+  virtual ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const = 0;
+
+  virtual int NumStates() const { return 0; }  // <= kMaxReferenceStates
+  virtual void InitialStates(double*) const {}
+  // s' at t, with zd, ud from Kinematics.
+  virtual void StateDerivative(double, const double*, const double*, const double*, const UnknownDynamics&,
+                               double*) const {}
+  virtual bool FollowsPlant() const { return false; }
+
+  // The chart in which the robot's pose is read (trajectory columns x, y, theta).
+  virtual const RobotChart& Chart() const { return XChart(); }
+  // The last time the reference is defined (a table's last row); +inf for formulas.
+  virtual double EndTime() const { return std::numeric_limits<double>::infinity(); }
+  // The reference as its config block (the `scenario.reference` value), for summaries and tuned results.
+  virtual nlohmann::json Describe() const = 0;
+};
+
+using ReferencePtr = std::shared_ptr<const ReferenceTrajectory>;
+
+// The paper's reference (3)/(62): ud1 = exp(-5 t), ud2 = exp(-2 t), zd(0) = 0, zd3' = F(zd) + zd2 ud1. zd1, zd2
+// and the inputs have closed forms; zd3 depends on F and is integrated (its own state, so its precision does
+// not mix with the error's). For the case-study F, CaseStudyZ3d gives the closed form used by tests.
+class CaseStudyReference final : public ReferenceTrajectory {
+ public:
   static double U1d(double t) { return std::exp(-5.0 * t); }
   static double U2d(double t) { return std::exp(-2.0 * t); }
   static double Z1d(double t) { return -0.2 * std::expm1(-5.0 * t); }  // (1 - e^{-5t}) / 5
   static double Z2d(double t) { return -0.5 * std::expm1(-2.0 * t); }  // (1 - e^{-2t}) / 2
-
-  // z3d' for the given F at time t and z3d.
-  template <typename T>
-  static T Z3dDot(const ChainedPlant& plant, double t, const T& z3d) {
-    const T zd[3] = {T(Z1d(t)), T(Z2d(t)), z3d};
-    return plant.F(zd) + zd[1] * U1d(t);
-  }
-
-  // The full sample the controller receives, given the integrated z3d.
-  static ReferenceSample Sample(const ChainedPlant& plant, double t, double z3d);
-
-  // Closed form of z3d for F = case study: z3d = sum_j c_j (e^t - e^{-l_j t}) / (1 + l_j).
+  // Closed form of zd3 for F = case study: zd3 = sum_j c_j (e^t - e^{-l_j t}) / (1 + l_j).
   static double CaseStudyZ3d(double t);
+
+  void Kinematics(double t, const double* s, double* zd, double* ud) const override {
+    ud[0] = U1d(t);
+    ud[1] = U2d(t);
+    zd[0] = Z1d(t);
+    zd[1] = Z2d(t);
+    zd[2] = s[0];
+  }
+  ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const override;
+  int NumStates() const override { return 1; }
+  void InitialStates(double* s) const override { s[0] = 0.0; }
+  void StateDerivative(double t, const double*, const double* zd, const double* ud, const UnknownDynamics& plant,
+                       double* ds) const override {
+    ds[0] = plant.F(zd, t, ud) + zd[1] * ud[0];
+  }
+  bool FollowsPlant() const override { return true; }
+  nlohmann::json Describe() const override { return {{"kind", "case_study"}}; }
 };
+
+// The case-study reference, shared (what a Scenario without a reference tracks).
+const ReferencePtr& CaseStudyReferencePtr();
 
 }  // namespace t3tune

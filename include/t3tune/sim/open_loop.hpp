@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/dynamics/plant.hpp"
 #include "t3tune/sim/scenario.hpp"
 
 namespace t3tune {
@@ -29,7 +29,7 @@ struct OpenLoopResult {
   long rhs_evaluations = 0;
 };
 
-OpenLoopResult SimulateOpenLoop(const ChainedPlant& plant, const double* z0, const std::vector<double>& t,
+OpenLoopResult SimulateOpenLoop(const UnknownDynamics& plant, const double* z0, const std::vector<double>& t,
                                 const std::vector<double>& u1, const std::vector<double>& u2,
                                 const OpenLoopOptions& options);
 

@@ -1,5 +1,5 @@
-// A closed-loop rollout: plant (error coordinates) + reference + noise + the sampled controller, integrated
-// with RK4 or CVODE, returning the SPEC section 5 metrics.
+// A closed-loop rollout: plant (error coordinates, sim/error_dynamics.hpp) + reference + noise + the sampled
+// controller, integrated with RK4 or CVODE, returning the metrics of sim/metrics.hpp.
 //
 //   ControllerConfig config = MakeControllerConfig(ControllerPreset::kDefault);
 //   Scenario scenario;                                 // the case study
@@ -7,10 +7,14 @@
 //   RolloutResult r = Simulate(config, scenario, &ws); // r.status, r.metrics
 //   Trajectory traj;  Simulate(config, scenario, &ws, &traj);   // also record every grid point
 //
+//   MyController c;  LoopWorkspace lw;                 // any Controller (control/controller_interface.hpp)
+//   RolloutResult r2 = Simulate(&c, scenario, &lw);
+//
 // Thread safety: Simulate only reads config and scenario and writes *ws (and *trajectory); run rollouts in
 // parallel with one workspace per thread. Same config + scenario -> bit-identical results (the noise comes
 // from the scenario's seeds through GaussianNoise). Never throws for numerical trouble: a non-finite state
-// or input, |e| above the scenario's bound, or an integrator failure ends the rollout with
+// or input (a formula's NaN included), |e| above the scenario's bound, leaving the reference chart's domain
+// (a path reference), or an integrator failure ends the rollout with
 // status kDiverged, a reason, and metrics over the samples before it (finite). Invalid arguments (a
 // scenario failing IsValid, a workspace built for an estimator of another size) throw std::invalid_argument.
 #pragma once
@@ -19,6 +23,7 @@
 #include <string>
 
 #include "t3tune/control/controller.hpp"
+#include "t3tune/control/controller_interface.hpp"
 #include "t3tune/sim/metrics.hpp"
 #include "t3tune/sim/scenario.hpp"
 #include "t3tune/sim/trajectory.hpp"
@@ -34,24 +39,44 @@ struct RolloutResult {
   double diverged_time = 0.0;  // time of the failing sample (T when ok)
   RolloutMetrics metrics;
   long rhs_evaluations = 0;    // right-hand-side calls (both integrators)
+  // A model plant's share of evaluations outside its training range (clamped); -1 for other plants.
+  double model_extrapolation = -1.0;
   bool diverged() const { return status == RolloutStatus::kDiverged; }
 };
 
 class CvodeStepper;  // src/sim/cvode_stepper.hpp
 
-class RolloutWorkspace {
+// What one thread reuses across rollouts: its copy of the scenario's plant and the CVODE stepper.
+class LoopWorkspace {
+ public:
+  LoopWorkspace();
+  virtual ~LoopWorkspace();
+  LoopWorkspace(const LoopWorkspace&) = delete;
+  LoopWorkspace& operator=(const LoopWorkspace&) = delete;
+
+  // This thread's copy of the scenario's plant, cloned when the scenario's plant changes.
+  const UnknownDynamics& PlantFor(const Scenario& scenario);
+  std::unique_ptr<CvodeStepper> cvode;  // created on first CVODE rollout
+
+ private:
+  PlantPtr source_;  // held, so that its address cannot be reused by another plant while cached
+  std::unique_ptr<UnknownDynamics> plant_;
+};
+
+// The workspace of the project's controller given by its config (the tuner's rollouts: no copy of the config).
+class RolloutWorkspace : public LoopWorkspace {
  public:
   explicit RolloutWorkspace(const ControllerConfig& config);
-  ~RolloutWorkspace();
-  RolloutWorkspace(const RolloutWorkspace&) = delete;
-  RolloutWorkspace& operator=(const RolloutWorkspace&) = delete;
+  ~RolloutWorkspace() override;
 
   ControllerState state;
   ControllerWorkspace controller;
-  std::unique_ptr<CvodeStepper> cvode;  // created on first CVODE rollout
 };
 
 RolloutResult Simulate(const ControllerConfig& config, const Scenario& scenario, RolloutWorkspace* ws,
+                       Trajectory* trajectory = nullptr);
+// Any controller: Reset() is called first, then Step() once per control period.
+RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWorkspace* ws,
                        Trajectory* trajectory = nullptr);
 
 }  // namespace t3tune

@@ -45,6 +45,7 @@ class RolloutProblem : public TuningProblem {
     std::unique_ptr<RolloutWorkspace> workspace;
   };
   const TuningSpec& spec_;
+  std::vector<CostTermPtr> cost_terms_;  // the spec's weights, then its extra terms
   std::vector<ThreadSlot> slots_;
 };
 

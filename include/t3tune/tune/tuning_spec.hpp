@@ -44,6 +44,7 @@
 
 #include "t3tune/control/controller_gains.hpp"
 #include "t3tune/io/sim_config.hpp"
+#include "t3tune/sim/cost_term.hpp"
 #include "t3tune/sim/metrics.hpp"
 #include "t3tune/tune/tuner.hpp"
 
@@ -66,6 +67,8 @@ struct TuningSpec {
   std::vector<TunedGain> variables;
   std::vector<SpecScenario> scenarios;
   CostWeights weights;      // weights.max_finite_cost == options.divergence_penalty
+  // Terms a library user adds to the objective in C++ (sim/cost_term.hpp); not part of the YAML format.
+  std::vector<CostTermPtr> extra_cost_terms;
   TuneOptions options;      // algorithm, starts, seed, budget, aggregate, initial step, checkpoint interval
 };
 

@@ -1,4 +1,4 @@
-#include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/dynamics/builtin_plant.hpp"
 
 namespace t3tune {
 
@@ -26,6 +26,20 @@ bool StringToDisturbance(const std::string& name, Disturbance* d) {
   else if (name == "zero") *d = Disturbance::kZero;
   else return false;
   return true;
+}
+
+double UnknownDynamics::FDifference(const double* zd, const double* e, double t, const double* u) const {
+  const double z[3] = {zd[0] + e[0], zd[1] + e[1], zd[2] + e[2]};
+  return F(z, t, u) - F(zd, t, u);
+}
+
+nlohmann::json BuiltinPlant::Describe() const {
+  return {{"kind", PlantFunctionToString(plant_.function)}, {"disturbance", DisturbanceToString(plant_.disturbance)}};
+}
+
+const PlantPtr& CaseStudyPlant() {
+  static const PlantPtr plant = std::make_shared<BuiltinPlant>();
+  return plant;
 }
 
 }  // namespace t3tune

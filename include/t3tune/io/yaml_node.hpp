@@ -1,0 +1,108 @@
+// The checked YAML reader of the config formats: a node with its dotted key path and the file name, so that
+// every error is one line naming the file and the key (InputError, exit status 2).
+//
+//   YamlNode top{root, "", path};
+//   top.CheckKeys({"scenario", "controller"});
+//   ForKey(top, "scenario", [&](const YamlNode& n) { double t = n.Positive(); });
+//
+// Plant and reference factories (io/scenario_registry.hpp) read their blocks through it.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
+
+namespace t3tune {
+
+struct YamlNode {
+  YAML::Node node;  // a handle (cheap to copy); reached through const access only, which never inserts
+  std::string path;
+  const std::string& source;
+
+  [[noreturn]] void Fail(const std::string& what) const { throw InputError::AtKey(source, path, what); }
+
+  void CheckKeys(const std::set<std::string>& allowed) const {
+    if (!node.IsMap()) Fail("expected a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (allowed.count(key) == 0) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError::AtKey(source, path.empty() ? key : path + "." + key, "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+  std::string Child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
+  YamlNode Element(size_t i) const {
+    return YamlNode{node[i], path + "[" + std::to_string(i) + "]", source};
+  }
+  // A list of exactly n numbers.
+  template <size_t N>
+  std::array<double, N> Numbers() const {
+    if (!node.IsSequence() || node.size() != N) Fail("expected a list of " + std::to_string(N) + " numbers");
+    std::array<double, N> v{};
+    for (size_t i = 0; i < N; ++i) v[i] = Element(i).Number();
+    return v;
+  }
+
+  double Number() const {
+    if (!node.IsScalar()) Fail("expected a number");
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail("expected a number, got '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) Fail("expected a finite number");
+    return v;
+  }
+  double Positive() const {
+    const double v = Number();
+    if (!(v > 0.0)) Fail(FormatDouble(v) + " out of range (must be > 0)");
+    return v;
+  }
+  double NonNegative() const {
+    const double v = Number();
+    if (!(v >= 0.0)) Fail(FormatDouble(v) + " out of range (must be >= 0)");
+    return v;
+  }
+  std::uint64_t Seed() const {
+    const double v = Number();
+    if (v < 0.0 || v != std::floor(v) || v > 9.007199254740992e15) Fail("expected a non-negative integer seed");
+    return static_cast<std::uint64_t>(v);
+  }
+  bool Bool() const {
+    if (!node.IsScalar()) Fail("expected true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail("expected true or false, got '" + node.Scalar() + "'");
+    }
+  }
+  std::string String() const {
+    if (!node.IsScalar()) Fail("expected a string");
+    return node.Scalar();
+  }
+  template <typename E>
+  E Enum(bool (*parse)(const std::string&, E*), const char* choices) const {
+    E e;
+    const std::string s = String();
+    if (!parse(s, &e)) Fail("'" + s + "' is not one of " + choices);
+    return e;
+  }
+};
+
+template <typename F>
+void ForKey(const YamlNode& parent, const char* key, F f) {
+  const YAML::Node child = parent.node[key];
+  if (child) f(YamlNode{child, parent.Child(key), parent.source});
+}
+
+}  // namespace t3tune
