@@ -1,4 +1,4 @@
-// Closed-loop rollout cost (issue 3): seconds per rollout for RK4 and CVODE (T = 10 s, Ts = dt = 1e-3, default
+// Closed-loop rollout cost: seconds per rollout for RK4 and CVODE (T = 10 s, Ts = dt = 1e-3, default
 // preset with its T3 K = 3 estimator), right-hand-side evaluations per rollout, the ratio
 //   rollout time / (evaluations x isolated right-hand-side cost)
 // (how much a rollout costs beyond its RHS calls: controller, FLS, integrator bookkeeping), and heap
@@ -14,6 +14,9 @@
 
 #include "t3tune/control/controller.hpp"
 #include "t3tune/dynamics/builtin_plant.hpp"
+#include "t3tune/dynamics/expression_plant.hpp"
+#include "t3tune/dynamics/model_plant.hpp"
+#include "t3tune/dynamics/path_reference.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/rollout.hpp"
@@ -129,5 +132,41 @@ int main(int argc, char** argv) {
                 static_cast<double>(allocations) / s.NumSteps(), r.metrics.tracking_rmse);
   }
   std::printf("  (N = 10^4 controller Steps cost %.2f ms per rollout at the isolated cost)\n", 1e3 * step * 10000);
+
+  // The plant kinds in the same run (RK4): the case-study F as formulas (muParser) and a T3 model plant of
+  // 5 x 5 MFs on (z1, z3) with the case study's F sampled into its consequents. Targets: <= 1.5x and <= 2.5x the
+  // built-in plant's rollout; 0 allocations per step (the per-thread clone happens on the first rollout).
+  FlsModel model = FlsModel::MakeGrid(FlsType::kT3, {"z1", "z3"}, {{-2.0, 2.0}, {-2.0, 2.0}}, {5, 5});
+  for (size_t r = 0; r < model.upper_rules.size(); ++r) {
+    model.upper_rules[r] = 0.1 * static_cast<double>(r % 7) - 0.3;
+    model.lower_rules[r] = model.upper_rules[r];
+  }
+  const std::pair<const char*, PlantPtr> plants[] = {
+      {"built-in case_study", CaseStudyPlant()},
+      {"expression (same F, d)", std::make_shared<ExpressionPlant>("z1 + z2^2 + z3", "sin(0.1*_pi*t)")},
+      {"model (T3, 5 x 5 MFs)", std::make_shared<ModelPlant>(model, "bench")}};
+  // With the case-study reference the plant is evaluated twice per RHS call (at z and at zd: zd3 is the plant's
+  // own response); with a path reference (a lane change) once.
+  const std::pair<const char*, ReferencePtr> references[] = {
+      {"case-study reference", CaseStudyReferencePtr()},
+      {"lane-change reference", std::make_shared<LaneChangePath>(1.0, 1.0, 1.0, 5.0, 0.0, 0.0)}};
+  for (const auto& [ref_name, reference] : references) {
+  std::printf("  plant kinds, %s (RK4):   s/rollout   vs built-in   allocs/step   status\n", ref_name);
+  double builtin_time = 0.0;
+  for (const auto& [name, plant] : plants) {
+    Scenario s;
+    s.plant = plant;
+    s.reference = reference;
+    RolloutWorkspace ws(config);
+    Simulate(config, s, &ws);  // warm-up: clones the plant for this workspace
+    const double t = MinTime(repeats, [&] { Simulate(config, s, &ws); });
+    const long before = g_allocations.load();
+    const RolloutResult r = Simulate(config, s, &ws);
+    const long allocations = g_allocations.load() - before;  // a diverged run allocates its reason once
+    if (builtin_time == 0.0) builtin_time = t;
+    std::printf("  %-28s %10.5f %12.2fx %12.4f   %s\n", name, t, t / builtin_time,
+                static_cast<double>(allocations) / s.NumSteps(), RolloutStatusToString(r.status));
+  }
+  }
   return 0;
 }

@@ -35,7 +35,7 @@ int main() {
     double u[2];
     case_study_output parts;
     case_study_step(&state, t, z, &ref, u, &parts);
-    metrics.AddSample(x, parts.fhat, dynamics.Delta(t, r.zd, x, u) + dynamics.Disturbance(t, r.zd, x));
+    metrics.AddSample(x, parts.fhat, dynamics.Delta(t, r.zd, x, u, dynamics.PlantAtReference(t, r.zd, r.ud)) + dynamics.Disturbance(t, r.zd, x));
     if (k == scenario.NumSteps()) break;
     metrics.AddInput(u, parts.saturated != 0);
     auto rhs = [&](double tt, const double* xx, double* dx) { dynamics(tt, xx, u, 0.0, dx); };

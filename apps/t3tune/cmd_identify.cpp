@@ -12,6 +12,7 @@
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "t3tune/io/unicycle_log.hpp"
 #include "t3tune/io/model_file.hpp"
 
 namespace t3tune::app {
@@ -24,12 +25,25 @@ struct IdentifyCommandOptions {
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};
   bool full = false;
+  std::string chart = "x";               // --frame unicycle
+  std::vector<double> wheels;            // --wheels RADIUS,TRACK
 };
 
 void RunIdentify(IdentifyCommandOptions o) {
   if (!StringToFlsType(o.type, &o.identify.type)) throw InputError("--type: expected t1, t2 or t3, got '" + o.type + "'");
-  if (!StringToIdentFrame(o.frame, &o.identify.frame)) {
-    throw InputError("--frame: expected plant or error, got '" + o.frame + "'");
+  // A log in robot coordinates is converted to the chained form, then fitted in the plant frame.
+  const bool unicycle = o.frame == "unicycle";
+  if (!unicycle && !StringToIdentFrame(o.frame, &o.identify.frame)) {
+    throw InputError("--frame: expected plant, error or unicycle, got '" + o.frame + "'");
+  }
+  UnicycleLogOptions robot;
+  robot.chart = ChartByName(o.chart);
+  if (robot.chart == nullptr) throw InputError("--chart: expected x or heading, got '" + o.chart + "'");
+  if (!o.wheels.empty()) {
+    if (o.wheels.size() != 2) throw InputError("--wheels: expected RADIUS,TRACK (two numbers in m)");
+    robot.wheel_speeds = true;
+    robot.wheel_radius = o.wheels[0];
+    robot.track_width = o.wheels[1];
   }
   if (!StringToIdentMethod(o.method, &o.identify.method)) {
     throw InputError("--method: expected equation or output, got '" + o.method + "'");
@@ -44,7 +58,9 @@ void RunIdentify(IdentifyCommandOptions o) {
   o.identify.mfs = o.mfs;
   std::string why;
   if (!o.identify.IsValid(&why)) throw InputError("identify: " + why);
-  const IdentLog log = ReadIdentLog(o.data_path);
+  const IdentLog log = unicycle ? ParseIdentLog(FormatCsv(UnicycleLogToChained(ReadCsv(o.data_path), o.data_path, robot)),
+                                                o.data_path)
+                                : ReadIdentLog(o.data_path);
   IdentifySummary summary;
   const FlsModel model = Identify(log, o.identify, &summary);
   WriteModelFile(o.out_path, model);
@@ -83,8 +99,14 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--mfs", o->mfs, "MFs per input: one number, or one per input")->delimiter(',')->capture_default_str();
   cmd->add_option("--method", o->method, "equation or output (error)")->capture_default_str();
   cmd->add_option("--frame", o->frame,
-                  "plant: fit F(z) + d; error: fit F(z) - F(zd) + d from a closed-loop log with e1, e2, e3 columns")
+                  "plant: fit F(z) + d; error: fit F(z) - F(zd) + d from a closed-loop log with e1, e2, e3 columns; "
+                  "unicycle: a log in robot coordinates (t, x, y, theta, v, omega), converted through --chart")
       ->capture_default_str();
+  cmd->add_option("--chart", o->chart, "With --frame unicycle: the chart, x (|theta| < pi/2) or heading")
+      ->capture_default_str();
+  cmd->add_option("--wheels", o->wheels,
+                  "With --frame unicycle: RADIUS,TRACK [m]; the log has wheel speeds wl, wr [rad/s] instead of v, omega")
+      ->delimiter(',');
   cmd->add_option("--loss", o->loss, "Robust loss: none, huber, cauchy, soft_l1")->capture_default_str();
   cmd->add_option("--loss-scale", o->identify.loss_scale, "Robust loss scale (units of y)")->capture_default_str();
   cmd->add_option("--threads", o->identify.num_threads, "Threads (Ceres and the variable-projection loop)")

@@ -9,7 +9,7 @@ ReferenceSample CaseStudyReference::Sample(double t, const double* s, const Unkn
   r.ud_dot[1] = -2.0 * r.ud[1];
   r.zd_dot[0] = r.ud[0];
   r.zd_dot[1] = r.ud[1];
-  StateDerivative(t, s, r.zd, r.ud, plant, &r.zd_dot[2]);
+  StateDerivative(t, s, r.zd, r.ud, plant.F(r.zd, t, r.ud), &r.zd_dot[2]);
   return r;
 }
 

@@ -159,7 +159,8 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
     }
     double u_applied[2];
     dynamics.Applied(x, rhs.u, u_applied);
-    const double truth = dynamics.Delta(t, in.ref.zd, x, u_applied) + dynamics.Disturbance(t, in.ref.zd, x);
+    const double f_zd = dynamics.PlantAtReference(t, in.ref.zd, in.ref.ud);
+    const double truth = dynamics.Delta(t, in.ref.zd, x, u_applied, f_zd) + dynamics.Disturbance(t, in.ref.zd, x);
     if (!std::isfinite(truth)) {
       fail(t, Format("non-finite plant value F + d at t = %.6g", t));
       break;

@@ -19,6 +19,7 @@ class BuiltinPlant final : public UnknownDynamics {
   double FDifference(const double* zd, const double* e, double, const double*) const override {
     return plant_.FDifference(zd, e);
   }
+  bool HasExactDifference() const override { return true; }
   std::unique_ptr<UnknownDynamics> Clone() const override { return std::make_unique<BuiltinPlant>(plant_); }
   nlohmann::json Describe() const override;
   const ChainedPlant& plant() const { return plant_; }

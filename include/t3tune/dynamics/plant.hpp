@@ -27,8 +27,10 @@ class UnknownDynamics {
   virtual double F(const double* z, double t, const double* u) const = 0;
   // d(t, z).
   virtual double D(double t, const double* z) const = 0;
-  // F(zd + e, t) - F(zd, t). Override where a closed form keeps the difference exact when zd is large.
+  // F(zd + e, t) - F(zd, t). Override where a closed form keeps the difference exact when zd is large, and
+  // say so with HasExactDifference (the simulator then uses it instead of subtracting two evaluations).
   virtual double FDifference(const double* zd, const double* e, double t, const double* u) const;
+  virtual bool HasExactDifference() const { return false; }
 
   virtual std::unique_ptr<UnknownDynamics> Clone() const = 0;
   // The plant as its config block (the `scenario.plant` value of the config format), for summaries and

@@ -35,9 +35,9 @@ class ReferenceTrajectory {
 
   virtual int NumStates() const { return 0; }  // <= kMaxReferenceStates
   virtual void InitialStates(double*) const {}
-  // s' at t, with zd, ud from Kinematics.
-  virtual void StateDerivative(double, const double*, const double*, const double*, const UnknownDynamics&,
-                               double*) const {}
+  // s' at t, with zd, ud from Kinematics; f_zd = F(zd, t) under ud when FollowsPlant() (else 0), evaluated
+  // once by the caller for this and for the error dynamics.
+  virtual void StateDerivative(double, const double*, const double*, const double*, double, double*) const {}
   virtual bool FollowsPlant() const { return false; }
 
   // The chart in which the robot's pose is read (trajectory columns x, y, theta).
@@ -72,9 +72,9 @@ class CaseStudyReference final : public ReferenceTrajectory {
   ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const override;
   int NumStates() const override { return 1; }
   void InitialStates(double* s) const override { s[0] = 0.0; }
-  void StateDerivative(double t, const double*, const double* zd, const double* ud, const UnknownDynamics& plant,
+  void StateDerivative(double, const double*, const double* zd, const double* ud, double f_zd,
                        double* ds) const override {
-    ds[0] = plant.F(zd, t, ud) + zd[1] * ud[0];
+    ds[0] = f_zd + zd[1] * ud[0];
   }
   bool FollowsPlant() const override { return true; }
   nlohmann::json Describe() const override { return {{"kind", "case_study"}}; }

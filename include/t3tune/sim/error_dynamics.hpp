@@ -4,9 +4,9 @@
 //   u  = a when the scenario has an actuator lag (a' = (u_cmd - a) / tau), else the commanded u_cmd (held)
 //   e1' = u1 - ud1,   e2' = u2 - ud2
 //   e3' = Delta + d(t, z) + w + z2 (u1 - ud1) + e2 ud1            (= z3' - zd3', z2 = zd2 + e2)
-//   Delta = F(z) - F(zd)   for a reference that follows the plant (zd3' = F(zd) + zd2 ud1, the case study),
-//           computed from differences (UnknownDynamics::FDifference) so e keeps full precision while zd3
-//           grows like 0.32 e^t;
+//   Delta = F(z, u) - F(zd, ud)   for a reference that follows the plant (zd3' = F(zd) + zd2 ud1, the case
+//           study); for a plant with an exact difference (the built-ins) computed from differences
+//           (UnknownDynamics::FDifference) so e keeps full precision while zd3 grows like 0.32 e^t;
 //   Delta = F(z)           for a kinematic path (zd3' = zd2 ud1).
 // Delta + d is what the controller's estimator estimates (the `F_true` column).
 #pragma once
@@ -42,11 +42,15 @@ class ErrorDynamics {
     for (int i = 0; i < 2; ++i) u[i] = inverse_tau_[i] > 0.0 ? a[i] : u_cmd[i];
   }
 
-  // Delta (see above) at zd, e.
-  double Delta(double t, const double* zd, const double* e, const double* u) const {
-    if (reference_->FollowsPlant()) return plant_->FDifference(zd, e, t, u);
+  // Delta (see above) at zd, e; f_zd = F(zd, t) under ud (only read when the reference follows the plant).
+  double Delta(double t, const double* zd, const double* e, const double* u, double f_zd) const {
+    if (reference_->FollowsPlant() && plant_->HasExactDifference()) return plant_->FDifference(zd, e, t, u);
     const double z[3] = {zd[0] + e[0], zd[1] + e[1], zd[2] + e[2]};
-    return plant_->F(z, t, u);
+    return reference_->FollowsPlant() ? plant_->F(z, t, u) - f_zd : plant_->F(z, t, u);
+  }
+  // F(zd, t) under ud when the reference follows the plant, else 0 (not needed).
+  double PlantAtReference(double t, const double* zd, const double* ud) const {
+    return reference_->FollowsPlant() ? plant_->F(zd, t, ud) : 0.0;
   }
   double Disturbance(double t, const double* zd, const double* e) const {
     const double z[3] = {zd[0] + e[0], zd[1] + e[1], zd[2] + e[2]};
@@ -61,8 +65,9 @@ class ErrorDynamics {
     const double z2 = zd[1] + x[1];
     dx[0] = u[0] - ud[0];
     dx[1] = u[1] - ud[1];
-    dx[2] = Delta(t, zd, x, u) + Disturbance(t, zd, x) + w + z2 * (u[0] - ud[0]) + x[1] * ud[0];
-    if (num_reference_states_ > 0) reference_->StateDerivative(t, x + 3, zd, ud, *plant_, dx + 3);
+    const double f_zd = PlantAtReference(t, zd, ud);
+    dx[2] = Delta(t, zd, x, u, f_zd) + Disturbance(t, zd, x) + w + z2 * (u[0] - ud[0]) + x[1] * ud[0];
+    if (num_reference_states_ > 0) reference_->StateDerivative(t, x + 3, zd, ud, f_zd, dx + 3);
     if (lag_) {
       double* da = dx + 3 + num_reference_states_;
       const double* a = x + 3 + num_reference_states_;
