@@ -7,7 +7,7 @@
 //   build-fls/bench/fls_bench --benchmark_min_time=0.5
 //
 // Grid: centres evenly spaced on [-2, 2] (spacing 1), wu = 1.5, wl = 1.0 (T1: wl = wu = 1.5, the MFs of the
-// upper footprint), default slices of SPEC section 2, consequents uniform in [-1, 1] (seed 42), 4096 points
+// upper footprint), default slices of docs/definitions.md#the-fuzzy-system, consequents uniform in [-1, 1] (seed 42), 4096 points
 // uniform in [-2, 2]^n (seed 7). Every heap allocation during a timed loop is counted (operator new is replaced
 // below) and reported as allocs/eval.
 #include <benchmark/benchmark.h>
@@ -116,7 +116,7 @@ class GenericLoop {
 
 #ifdef T3TUNE_HAVE_FUZZYLITE
 // The same T1 grid as a fuzzylite Takagi-Sugeno engine: Triangle terms, AlgebraicProduct conjunction,
-// Constant output terms, WeightedAverage defuzzifier; inputs locked to [min c, max c] (the SPEC clamp).
+// Constant output terms, WeightedAverage defuzzifier; inputs locked to [min c, max c] (the evaluator's clamp, docs/definitions.md).
 class FuzzyliteT1 {
  public:
   explicit FuzzyliteT1(const FlsModel& m) : engine_(new fl::Engine("t1")) {

@@ -1,4 +1,4 @@
-// Generated C for the controller step (SPEC section 8): compiles warning-free as C99 and C++, needs only libm,
+// Generated C for the controller step (docs/deploy.md): compiles warning-free as C99 and C++, needs only libm,
 // and agrees with the library's Step to 1e-12 — on random inputs from random states (every branch of the law:
 // saturation, anti-windup, the boundary layer, b = 0, a <= 0, each composition switch), and over whole
 // closed-loop runs of the case study with online adaptation, every step compared, outputs and state.
@@ -382,7 +382,7 @@ TEST(DeployControllerC, ClosedLoopRunsOfTheCaseStudyAgreeAtEveryStep) {
 }
 
 TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastBits) {
-  // The paper's literal composition is unstable (SPEC section 4, problem (a); the run ends with a non-finite
+  // The paper's literal composition is unstable (docs/definitions.md#controller, problem (a); the run ends with a non-finite
   // input at t = 2.32 s), so any difference in the last bits grows until it shows. The FLS of the two sides
   // differ in their last bits (docs/deploy.md); how soon that shows depends on which bits, so the yardstick is
   // the loop itself: the library against a second library controller whose FLS consequents are moved up by

@@ -1,4 +1,4 @@
-// Generated C for the FLS (SPEC sections 2 and 8): compiles warning-free as C99 and as C++, needs nothing but
+// Generated C for the FLS (docs/definitions.md#the-fuzzy-system; docs/deploy.md): compiles warning-free as C99 and as C++, needs nothing but
 // libm, and agrees with EvaluateFls (value and regressor) on 100 000 random inputs per model.
 //
 // How the generated code is called: it is generated at test time from the current generator, written to a

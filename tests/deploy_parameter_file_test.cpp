@@ -1,4 +1,4 @@
-// The versioned parameter file (SPEC section 8): exact round trip, and one-line refusals of malformed or
+// The versioned parameter file (docs/deploy.md): exact round trip, and one-line refusals of malformed or
 // incompatible files, each naming the file and the key.
 #include <gtest/gtest.h>
 

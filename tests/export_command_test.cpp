@@ -1,4 +1,4 @@
-// `t3tune export` (SPEC sections 8 and 9): the files it writes, that export -> load -> simulate reproduces the
+// `t3tune export` (docs/deploy.md; docs/formats.md#trajectory-csv): the files it writes, that export -> load -> simulate reproduces the
 // original run byte for byte, and one-line refusals (exit 2, nothing written) of bad input.
 #include <gtest/gtest.h>
 

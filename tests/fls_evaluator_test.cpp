@@ -1,4 +1,4 @@
-// The FLS evaluator (SPEC section 2) against independent, plainly written references.
+// The FLS evaluator (docs/definitions.md#the-fuzzy-system) against independent, plainly written references.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,7 +53,7 @@ double TakagiSugeno(const FlsModel& m, const std::vector<double>& x) {
   return den == 0.0 ? 0.0 : num / den;
 }
 
-// SPEC section 2 verbatim: y = sum_k (au Fu + al Fl) / sum_k (au + al), F_a = sum (U w + L w') / sum (U + L).
+// docs/definitions.md#the-fuzzy-system verbatim: y = sum_k (au Fu + al Fl) / sum_k (au + al), F_a = sum (U w + L w') / sum (U + L).
 double SpecFormula(const FlsModel& m, const std::vector<double>& x, std::vector<double>* xi_upper = nullptr,
                    std::vector<double>* xi_lower = nullptr) {
   const size_t rules = m.upper_rules.size();
@@ -255,7 +255,7 @@ TEST(FlsEvaluator, NanInputGivesNan) {
   EXPECT_EQ(eval.workspace().zero_denominators, 0);
 }
 
-// y = xi_u . wbar + xi_l . wlow, and xi agrees with SPEC's formula for the regressor.
+// y = xi_u . wbar + xi_l . wlow, and xi agrees with the definition's formula for the regressor.
 TEST(FlsEvaluator, RegressorReproducesYAndTheSpecRegressor) {
   std::mt19937_64 rng(8);
   for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
@@ -418,7 +418,7 @@ TEST(FlsEvaluator, TwoInputCompactionKeepsTheActiveMfsInOrder) {
 }
 
 // T3 on two wide-support 8-MF inputs: often more than 8 active MFs on both footprint sides (stage 1's second
-// row on AVX-512), checked against the SPEC formula.
+// row on AVX-512), checked against the formula of docs/definitions.md.
 TEST(FlsEvaluator, TwoInputsWithManyActiveMfsMatchTheSpecFormula) {
   std::mt19937_64 rng(13);
   FlsModel m = RandomModel(FlsType::kT3, {8, 8}, kT3Slices, &rng);

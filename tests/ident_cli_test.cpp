@@ -35,7 +35,7 @@ TEST(IdentCli, GenerateIdentifyEval) {
   EXPECT_NE(printed.find("Ceres Solver Report"), std::string::npos) << printed;
   EXPECT_NE(printed.find("RMSE vs F_true"), std::string::npos) << printed;
 
-  const FlsModel m = ReadModelFile(model);  // full SPEC section 2 validation
+  const FlsModel m = ReadModelFile(model);  // full validation (docs/formats.md#model-file)
   EXPECT_EQ(m.type, FlsType::kT2);
   ASSERT_EQ(m.inputs.size(), 4u);
   EXPECT_EQ(m.inputs[3].name, "t");

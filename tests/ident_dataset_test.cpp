@@ -41,7 +41,7 @@ TEST(IdentDataset, StructureAndCleanTruth) {
   auto half_unit = [](double v) { return v == 0.0 ? 0.0 : 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(v))) - 6); };
   double worst = 0.0, max_abs = 0.0;
   for (size_t r = 0; r < log.NumRows(); ++r) {
-    const double truth = z1[r] + z2[r] * z2[r] + z3[r] + std::sin(0.1 * M_PI * t[r]);  // SPEC section 1
+    const double truth = z1[r] + z2[r] * z2[r] + z3[r] + std::sin(0.1 * M_PI * t[r]);  // docs/definitions.md#plant-and-reference
     const double rounding = half_unit(f[r]) + half_unit(z1[r]) + 2.0 * std::abs(z2[r]) * half_unit(z2[r]) +
                             half_unit(z3[r]) + 0.1 * M_PI * half_unit(t[r]) + 1e-15;
     worst = std::max(worst, std::abs(f[r] - truth) / rounding);

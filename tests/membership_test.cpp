@@ -1,4 +1,4 @@
-// Membership functions of SPEC section 2 and the power kernels behind them.
+// Membership functions of docs/definitions.md#the-fuzzy-system and the power kernels behind them.
 #include <gtest/gtest.h>
 
 #include <cmath>

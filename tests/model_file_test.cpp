@@ -1,4 +1,4 @@
-// The model file of SPEC section 2: exact round trip and one-line errors naming the file and key.
+// The model file (docs/formats.md#model-file): exact round trip and one-line errors naming the file and key.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -23,7 +23,7 @@ TEST(Reference, ClosedFormsSatisfyTheirOdes) {
     const double slope = (Reference::CaseStudyZ3d(t + h) - Reference::CaseStudyZ3d(t - h)) / (2 * h);
     EXPECT_NEAR(slope / Reference::Z3dDot(plant, t, z3d), 1.0, 1e-8) << t;
   }
-  // SPEC section 1: z3d grows like 0.32 e^t, about 7e3 at t = 10 s.
+  // docs/definitions.md#plant-and-reference: z3d grows like 0.32 e^t, about 7e3 at t = 10 s.
   EXPECT_NEAR(Reference::CaseStudyZ3d(10.0) / std::exp(10.0), 0.3208, 1e-4);
 }
 

@@ -1,4 +1,4 @@
-# The default tuning spec: the paper's case study (SPEC section 1; F = z1 + z2^2 + z3, d = sin(0.1 pi t),
+# The default tuning spec: the paper's case study (docs/definitions.md#plant-and-reference; F = z1 + z2^2 + z3, d = sin(0.1 pi t),
 # T = 10 s, Ts = 1e-3 s) with the default controller preset, over 8 scenarios: four initial errors (Table 1's
 # [1, 0, 1] first), each without and with process noise of variance 0.05 on z3' (the paper's "noise added to
 # the dynamics"). `t3tune tune` uses it when no --spec is given. docs/tuning.md explains the choices.

@@ -55,9 +55,12 @@ void AddCompareCommand(CLI::App& app) {
   auto opts = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "The paper's Table 2: T1/T2/T3 estimators x noise variances x seeds");
   cmd->footer(
-      "Example:\n  t3tune compare --out runs/compare --seeds 10\n"
-      "Estimation RMSE is the FLS estimate against the clean F(z) - F(zd) + d (SPEC section 1);\n"
-      "mean +- standard deviation over the seeds, printed beside the paper's values.");
+      "Examples:\n"
+      "  t3tune compare --out runs/compare --seeds 10\n"
+      "  t3tune compare --out runs/quick --seeds 2 --horizon 2 --variances 0,0.1\n"
+      "Writes DIR/table2.csv and DIR/table2.json (docs/formats.md#table-2-csv). Estimation RMSE [m/s] is the FLS\n"
+      "estimate against the noise-free Delta = F(z) - F(zd) + d (docs/definitions.md#metrics); mean +- standard\n"
+      "deviation over the seeds, printed beside the paper's values.");
   cmd->add_option("--out", opts->out_dir, "Output directory (table2.csv, table2.json)")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per cell")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", opts->threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 1024));

@@ -47,9 +47,14 @@ void AddEvalCommand(CLI::App& app) {
   auto opts = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Evaluate an FLS model file at points from a CSV");
   cmd->footer(
-      "Example:\n  t3tune eval --model model.json --points points.csv --out values.csv\n"
-      "points.csv has one column per model input, by name; the output repeats them and adds y.");
-  cmd->add_option("--model", opts->model_path, "Model file (SPEC section 2 JSON)")->required();
+      "Example (makes a log and a model first):\n"
+      "  t3tune generate-log --out log.csv --seed 1\n"
+      "  t3tune identify --data log.csv --out model.json --type t1 --inputs z1,z3 --mfs 3\n"
+      "  printf 'z1,z3\\n0.1,0.2\\n-0.5,1.0\\n' > points.csv\n"
+      "  t3tune eval --model model.json --points points.csv --out values.csv\n"
+      "points.csv has one column per model input, by name; the output repeats them and adds y\n"
+      "(docs/formats.md#points-csv).");
+  cmd->add_option("--model", opts->model_path, "Model file (JSON, docs/formats.md#model-file)")->required();
   cmd->add_option("--points", opts->points_path, "CSV with one column per model input")->required();
   cmd->add_option("--out", opts->out_path, "Output CSV (default: standard output)");
   cmd->callback([opts] { RunEval(*opts); });

@@ -1,6 +1,6 @@
 // t3tune export --params P.json --out DIR [--name NAME] [--precision double|float] [--header-only]
 // Writes DIR/NAME_params.json (the parameter file, re-validated) and the generated C (DIR/NAME.h + DIR/NAME.c,
-// or one header-only DIR/NAME.h). SPEC section 8; docs/deploy.md.
+// or one header-only DIR/NAME.h). docs/deploy.md.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -86,8 +86,10 @@ void AddExportCommand(CLI::App& app) {
   auto opts = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "Export a parameter file and dependency-free C99 for deployment");
   cmd->footer(
-      "Examples:\n  t3tune export --params runs/tune/tuned.json --out deploy --name robot_ctrl\n"
+      "Examples:\n"
       "  t3tune export --preset default --out deploy --precision float --header-only\n"
+      "  t3tune tune --out runs/tune --max-evaluations 10 --quiet\n"
+      "  t3tune export --params runs/tune/tuned.json --out deploy --name robot_ctrl\n"
       "--params takes a parameter file (t3tune-params/1) or the tuned.json of `t3tune tune`. Writes\n"
       "DIR/NAME_params.json (what `t3tune simulate --params` runs) and DIR/NAME.h + DIR/NAME.c: C99, no heap, no I/O,\n"
       "only <math.h>; the step agrees with the library's controller to 1e-12 (docs/deploy.md).");

@@ -42,7 +42,7 @@ void AddGenerateCommand(CLI::App& app) {
       "Example:\n  t3tune generate-log --out log.csv --process-variance 0.05 --seed 2\n"
       "Columns: t, z1, z2, z3, u1, u2, F_true (= F(z) + d(t) at the noise-free state).\n"
       "The plant is integrated open loop with RK4 under sums of sines, as several short experiments\n"
-      "separated by time gaps (the z3 mode is unstable). See datasets/README.md.");
+      "separated by time gaps (the z3 mode is unstable). Units and columns: docs/formats.md#log-csv.");
   cmd->add_option("--out", o->out_path, "Output CSV")->required();
   cmd->add_option("--function", o->function, "F: case_study, mild or zero")->capture_default_str();
   cmd->add_option("--disturbance", o->disturbance, "d: case_study or zero")->capture_default_str();

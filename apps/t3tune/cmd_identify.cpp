@@ -66,12 +66,13 @@ void AddIdentifyCommand(CLI::App& app) {
   auto o = std::make_shared<IdentifyCommandOptions>();
   CLI::App* cmd = app.add_subcommand("identify", "Fit a T1/T2/T3 FLS model of F + d to a log (Ceres)");
   cmd->footer(
-      "Example (the case-study settings of docs/identification.md):\n"
-      "  t3tune identify --data datasets/case_study_var0.1.csv --out model.json --type t3 \\\n"
+      "Example (the case-study settings of docs/identification.md, on a log made first):\n"
+      "  t3tune generate-log --out log.csv --process-variance 0.1 --seed 3\n"
+      "  t3tune identify --data log.csv --out model.json --type t3 \\\n"
       "      --inputs z1,z2,z3,t --mfs 2,5,2,8 --interaction 1e-2 --shape-prior 1e-2 \\\n"
       "      --upper-width 1.0 --lower-width 0.6 --max-iterations 30 --threads 2\n"
-      "The log needs columns t,z1,z2,z3,u1,u2 (F_true optional, for reporting). The target is\n"
-      "y = z3' - z2*u1. The model file is the SPEC section 2 format (read by t3tune eval); the report\n"
+      "The log needs columns t,z1,z2,z3,u1,u2 (F_true optional, for reporting; docs/formats.md#log-csv).\n"
+      "The target is y = z3' - z2*u1 [m/s]. The model file format is in docs/formats.md#model-file (read by t3tune eval); the report\n"
       "JSON (default M.json.report.json) has the RMSEs, the Ceres summary and the times.");
   cmd->add_option("--data", o->data_path, "Log CSV")->required();
   cmd->add_option("--out", o->out_path, "Model file to write (JSON)")->required();

@@ -52,9 +52,12 @@ void AddPlotCommand(CLI::App& app) {
   auto opts = std::make_shared<PlotOptions>();
   CLI::App* cmd = app.add_subcommand("plot", "PNG figures (paper Figs. 3-8, tuning history, Table 2) from written files");
   cmd->footer(
-      "Examples:\n"
-      "  t3tune plot --trajectory default=runs/a/trajectory.csv --trajectory tuned=runs/b/trajectory.csv --out figs\n"
-      "  t3tune plot --model model.json --history runs/tune/history.csv --table2 runs/compare/table2.csv\n"
+      "Examples (each first makes what it plots):\n"
+      "  t3tune simulate --out runs/a && t3tune simulate --preset paper --out runs/b\n"
+      "  t3tune plot --trajectory default=runs/a/trajectory.csv --trajectory paper=runs/b/trajectory.csv --out figs\n"
+      "  t3tune run --out job --evaluations 10 --seeds 2 --no-table --no-plots\n"
+      "  t3tune plot --model job/identification/estimator_model.json --history job/tune/history.csv \\\n"
+      "      --table2 job/compare/table2.csv --out figs\n"
       "Figures: errors.png, inputs.png, sliding.png, estimate.png, membership.png, tuning_history.png, table2.png");
   cmd->add_option("--trajectory", opts->trajectories, "[LABEL=]trajectory.csv of t3tune simulate (repeatable)");
   cmd->add_option("--model", opts->model, "Model file: MFs and their footprints");

@@ -39,7 +39,7 @@ void RunReplay(const ReplayOptions& o) {
   opt.rtol = s.cvode_rtol;
   opt.atol = s.cvode_atol;
   const ChainedPlant plant{s.function, s.disturbance};
-  // z(0) = zd(0) + e(0) with zd(0) = 0 (SPEC section 1).
+  // z(0) = zd(0) + e(0) with zd(0) = 0 (docs/definitions.md#plant-and-reference).
   const OpenLoopResult r = SimulateOpenLoop(plant, s.initial_error, t, u1, u2, opt);
   CsvTable out;
   std::vector<double> tt(t.begin(), t.begin() + static_cast<long>(r.z.size())), z1, z2, z3;
@@ -66,10 +66,12 @@ void AddReplayCommand(CLI::App& app) {
   auto opts = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand("replay", "Open-loop simulation of logged inputs (zero-order hold)");
   cmd->footer(
-      "Example:\n  t3tune replay --inputs inputs.csv --out states.csv\n"
-      "inputs.csv has columns t,u1,u2 (increasing t; u held until the next row). Without --config: the\n"
+      "Example:\n"
+      "  printf 't,u1,u2\\n0,1,0\\n0.5,1,0.5\\n1,0,0\\n' > inputs.csv\n"
+      "  t3tune replay --inputs inputs.csv --out states.csv\n"
+      "inputs.csv has columns t [s], u1 [m/s], u2 [1/s] (increasing t; u held until the next row). Without --config: the\n"
       "case-study plant with d, no noise, z(0) = [1, 0, 1], RK4 with dt = 1e-3. The output has t,z1,z2,z3 at each\n"
-      "input time.");
+      "input time [s, m, 1, m] (docs/formats.md#inputs-csv).");
   cmd->add_option("--inputs", opts->inputs_path, "CSV with t,u1,u2")->required();
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML): scenario.plant, disturbance, "
                                                  "initial_error, integrator, dt, cvode");

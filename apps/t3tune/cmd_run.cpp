@@ -23,9 +23,11 @@ void AddRunCommand(CLI::App& app) {
   auto opts = std::make_shared<MainJobOptions>();
   CLI::App* cmd = app.add_subcommand("run", "The main job: identify -> tune -> export on the paper's case study");
   cmd->footer(
-      "Example:\n  t3tune run --out runs/case-study\n"
-      "  t3tune run --out /tmp/quick --evaluations 30 --seeds 3 --no-table\n"
-      "Writes identification/, tune/, export/, simulate/, compare/, plots/ and report.txt under --out.");
+      "Examples:\n"
+      "  t3tune run --out runs/case-study\n"
+      "  t3tune run --out runs/quick --evaluations 30 --seeds 3 --no-table\n"
+      "Writes identification/, tune/, export/, simulate/, compare/, plots/, report.txt and report.html under\n"
+      "--out. The committed logs and the default spec are read from the t3tune sources.");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (default: tuning/paper.yaml)");
   cmd->add_option("--datasets", opts->datasets_dir, "Directory of the committed logs (default: datasets/)");

@@ -82,10 +82,14 @@ void AddSimulateCommand(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Closed-loop simulation of the controller on the chained-form robot");
   cmd->footer(
-      "Examples:\n  t3tune simulate --out runs/sim                  # case study, default preset, T = 10 s\n"
+      "Examples:\n"
+      "  t3tune simulate --out runs/sim                  # case study, default preset, T = 10 s\n"
       "  t3tune simulate --preset paper --out runs/paper\n"
-      "  t3tune simulate --config tests/data/configs/noisy.yaml --params tuned.json --out runs/tuned\n"
-      "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, ...) and DIR/summary.json.\n"
+      "  printf 'scenario:\\n  measurement_noise: {variance: 0.01, seed: 3}\\n' > noisy.yaml\n"
+      "  t3tune export --preset default --out deploy --name ctrl\n"
+      "  t3tune simulate --config noisy.yaml --params deploy/ctrl_params.json --out runs/noisy\n"
+      "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, ...) and DIR/summary.json\n"
+      "(columns, keys and units: docs/formats.md; config keys: docs/formats.md#sim-config-yaml).\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML; see docs/simulator.md)");
   cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");

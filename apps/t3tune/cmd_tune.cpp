@@ -102,10 +102,12 @@ void AddTuneCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("tune", "Tune controller gains with NLopt over a scenario ensemble");
   cmd->footer(
       "Examples:\n"
-      "  t3tune tune --out runs/tune                          # tuning/paper.yaml, all cores\n"
-      "  t3tune tune --spec tuning/robust.yaml --out runs/robust --threads 2 --seed 3\n"
-      "  t3tune tune --out runs/tune --resume                 # continue after Ctrl-C\n"
+      "  t3tune tune --out runs/tune --max-evaluations 40     # the default spec (tuning/paper.yaml), all cores\n"
+      "  t3tune tune --out runs/tune --max-evaluations 40 --resume   # continue after Ctrl-C\n"
       "  t3tune simulate --params runs/tune/tuned.json --out runs/tuned   # re-simulate the result\n"
+      "  printf 'variables: [q0, eta]\\nscenarios:\\n  list: [{name: nominal}]\\n' > spec.yaml\n"
+      "  t3tune tune --spec spec.yaml --out runs/mine --threads 2 --seed 3 --max-evaluations 20\n"
+      "Spec keys: docs/formats.md#tuning-spec-yaml (tuning/robust.yaml of the sources is a robust example).\n"
       "Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json and DIR/checkpoint.json. The result does not depend\n"
       "on --threads. Ctrl-C stops cleanly (exit status 130) keeping the best so far; --resume then ends exactly\n"
       "where the uninterrupted run would. Algorithms: " + TuneAlgorithmNames() + ".");

@@ -46,7 +46,7 @@ std::string Header(const CEmitter& e, const ControllerConfig& c, const FlsLayout
   s += deploy_internal::FlsHeaderPart(e, layout);
   s += R"C(#define @P@_NUM_RULES @P@_FLS_NUM_RULES
 
-/* The reference at one instant (SPEC section 1): zd, zd', ud, ud'. */
+/* The reference at one instant (t3tune docs/definitions.md, section "Plant and reference"): zd, zd', ud, ud'. */
 typedef struct {
   @P@_real zd[3];
   @P@_real zd_dot[3];

@@ -89,7 +89,7 @@ void FlsShapeGradient::SetParameters(const double* shape, const double* conseque
   lower_rules_ = consequents + (tied_ ? 0 : pv_.NumRules());
 }
 
-// value = 1 - d^p and slope = dM/dd = -p d^(p - 1) (0 at d == 0, where SPEC takes the derivative as 0).
+// value = 1 - d^p and slope = dM/dd = -p d^(p - 1) (0 at d == 0, where the definition takes the derivative as 0).
 void FlsShapeGradient::Memberships(Side* side, const double* const* powers,
                                    const std::vector<double>& exponents) {
   for (int s = 0; s < side->total; ++s) {
@@ -284,7 +284,7 @@ double FlsShapeGradient::Compute(const double* x, double* row, std::vector<int>*
       const int clamp = clamp_[static_cast<size_t>(i)];
       for (int s = begin; s < end; ++s) {
         const double d = side.d[static_cast<size_t>(s)];
-        if (!(d > 0.0)) continue;  // at a centre: zero derivative (SPEC)
+        if (!(d > 0.0)) continue;  // at a centre: zero derivative (the definition's convention)
         double g = 0.0;
         for (int q = 0; q < nr_; ++q) {
           const size_t k = static_cast<size_t>(s * nr_ + q), iq = static_cast<size_t>(i * nr_ + q);

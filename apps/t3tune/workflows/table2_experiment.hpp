@@ -1,6 +1,6 @@
 // The paper's Table 2 experiment in closed loop: T1, T2 and T3 estimators inside the same controller, process
 // noise ("we add a noise to the dynamics") at several variances, several seeds each. For every cell the
-// estimation RMSE (SPEC section 1 reading: the FLS estimate against the clean truth F(z) - F(zd) + d) and the
+// estimation RMSE (docs/definitions.md#metrics: the FLS estimate against the clean truth F(z) - F(zd) + d) and the
 // tracking RMSE, as mean and standard deviation over the seeds.
 //
 //   Table2Options o;                         // T1/T2/T3 x {0, 0.05, 0.1} x 10 seeds, default preset

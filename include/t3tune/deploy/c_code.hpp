@@ -1,4 +1,4 @@
-// Generated C code for deployment (SPEC section 8): what the generators in fls_c_generator.hpp and
+// Generated C code for deployment (docs/deploy.md): what the generators in fls_c_generator.hpp and
 // controller_c_generator.hpp return, and how it is written to disk.
 //
 //   CCodeOptions options;

@@ -26,7 +26,7 @@ ProgramResult RunProgram(const std::vector<std::string>& argv);
 struct CToolchain {
   std::string cc = "cc";
   std::string nm = "nm";
-  // The flags every generated file must pass (SPEC section 8 / issue 6), plus optimisation.
+  // The flags every generated file must pass (docs/deploy.md / issue 6), plus optimisation.
   std::vector<std::string> cflags = {"-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2"};
 
   // cc, or the compiler named by $T3TUNE_CC.

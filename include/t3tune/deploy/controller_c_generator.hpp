@@ -1,4 +1,4 @@
-// C code for one controller step (SPEC section 8), with the configuration, gains and estimator baked in.
+// C code for one controller step (docs/deploy.md), with the configuration, gains and estimator baked in.
 //
 //   CCode code = GenerateControllerC(LoadParameterFile("params.json"), options);   // options.name = "ctrl"
 //

@@ -1,4 +1,4 @@
-// C code for evaluating one FLS (SPEC section 2) with its numbers baked in: the estimator of the controller on
+// C code for evaluating one FLS (docs/definitions.md#the-fuzzy-system) with its numbers baked in: the estimator of the controller on
 // its own, for a deployment that needs only the model (or for checking the generator against EvaluateFls).
 //
 //   CCode code = GenerateFlsC(ReadModelFile("model.json"), options);

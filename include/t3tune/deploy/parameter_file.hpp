@@ -1,4 +1,4 @@
-// The versioned parameter file of SPEC section 8: everything the deployed controller needs, in one JSON file
+// The versioned parameter file (docs/formats.md#parameter-file): everything the deployed controller needs, in one JSON file
 // that the library reads back bit for bit (load(save(c)) == c), so what runs on the robot is what was tuned.
 //
 //   ParameterFile pf;
@@ -20,7 +20,7 @@
 //                   "compensator_zeta": false, "anti_windup": true, "sigma_dot_source": "model",
 //                   "adaptation_signal": "prediction_error", "estimator_target": "error_dynamics",
 //                   "gains": {"l11": 1, ..., "w_max": 50}},        every gain of ControllerGainInfo(), by name
-//    "model": {SPEC section 2 model file: "format": "t3fls/1", ...}}  the estimator with its initial consequents
+//    "model": {the model file (docs/formats.md#model-file): "format": "t3fls/1", ...}}  the estimator with its initial consequents
 //
 // Validation on load (each failure is one InputError line naming the file and the key): the format string
 // (another version is refused, not guessed at); every controller key present, of the right type, and no

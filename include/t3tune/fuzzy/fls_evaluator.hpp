@@ -1,4 +1,4 @@
-// Evaluation of a T1/T2/T3 FLS (SPEC section 2), written once for any scalar so that ceres::Jet
+// Evaluation of a T1/T2/T3 FLS (docs/definitions.md#the-fuzzy-system), written once for any scalar so that ceres::Jet
 // flows through it (identification) and plain doubles run fast (rollouts, eval).
 //
 //   FlsLayout layout(model);
@@ -7,7 +7,7 @@
 //   FlsRegressor<double> reg(layout);                    // optional
 //   double y = EvaluateFls(layout, flat.View(), x, &ws, &reg);   // x: one value per input
 //
-// What is computed (SPEC section 2): each input clamped to [min_j c_ij, max_j c_ij]; memberships
+// What is computed (docs/definitions.md#the-fuzzy-system): each input clamped to [min_j c_ij, max_j c_ij]; memberships
 // U_a = 1 - min(1, |x - c| / wu)^(1/a), L_a = 1 - min(1, |x - c| / wl)^a at every distinct slice level;
 // product firing over the full grid (last input fastest); per level F_a = sum_l (Ubar wbar + Llow wlow) /
 // sum_l (Ubar + Llow); y = sum_k (au_k F_au_k + al_k F_al_k) / sum_k (au_k + al_k).
@@ -15,7 +15,7 @@
 // How: only MFs whose support contains the input are visited (|x - c| < w), and only the rules they span;
 // the denominator factorises over inputs (sum_l prod_i = prod_i sum_j); powers come from the layout's
 // UnitPowerPlan (one log per distance at most, both footprint sides in one batch). T1 (layout.type == kT1)
-// ignores the lower arrays and computes the upper footprint once: with wl == wu and wlow == wbar the SPEC
+// ignores the lower arrays and computes the upper footprint once: with wl == wu and wlow == wbar the definition
 // formula reduces to sum Ubar wbar / sum Ubar. One kernel (EvaluateKernel) does all of it for any scalar; for
 // double it is instantiated with the level count fixed (1, 2, 4 or 8 lanes, padded with zero memberships) and
 // compiled for AVX2 / AVX-512 with vectorised log and exp (fls_evaluator.cpp); Jets use the general kernel.
@@ -26,12 +26,12 @@
 // - Parameter arrays are flat: centres/upper_widths/lower_widths have layout.NumMfsTotal() entries (input i's
 //   MFs start at layout.mf_offset[i]); the rule vectors have layout.num_rules entries. For T1 pass the same
 //   arrays for upper and lower (the lower ones are not read).
-// - Regressor: y = reg.upper . wbar + reg.lower . wlow exactly (SPEC's xi_u, xi_l). For T1 both halves are
+// - Regressor: y = reg.upper . wbar + reg.lower . wlow exactly (xi_u, xi_l of docs/definitions.md). For T1 both halves are
 //   equal (each is half of dy/dw of the tied consequent w = wbar = wlow).
 // - Zero denominator (the clamped input falls in a gap of the upper supports): that level contributes 0, y = 0,
 //   the regressor is 0, and ws->zero_denominators counts the evaluation once.
 // - A NaN input gives y = NaN (and a NaN regressor): NaN is propagated, never turned into a number.
-// - Derivatives: at |x - c| == 0 the membership's derivative is taken as 0 (SPEC), so Jets never see NaN.
+// - Derivatives: at |x - c| == 0 the membership's derivative is taken as 0 (the definition's convention), so Jets never see NaN.
 #pragma once
 
 #include <algorithm>
@@ -357,7 +357,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
           nl += diff < wl[j];
         }
       } else {
-        if (diff == T(0.0)) diff = T(0.0);  // |.| has no derivative at 0; SPEC takes it as 0
+        if (diff == T(0.0)) diff = T(0.0);  // |.| has no derivative at 0; the definition takes it as 0
         if (diff < wu[j]) {
           up_index[nu] = j;
           up_diff[nu] = diff;
@@ -403,7 +403,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   T* const rows_lo = rows_up + layout.upper_powers.NumRows() * kChunk;
   T* const keep_up = ws->keep_.data();  // [chunk slot] 0 where d == 0, else 1
   T* const keep_lo = keep_up + kChunk;
-  // d = diff / width, then the plan. At d == 0 (x on a centre) the power is 0 with derivative 0 (SPEC): row 0
+  // d = diff / width, then the plan. At d == 0 (x on a centre) the power is 0 with derivative 0 (the definition's convention): row 0
   // gets 1 there, so that log stays finite, and keep = 0 multiplies the powers to an exact 0.
   auto powers = [&](const ActiveSide<T>& side, const UnitPowerPlan& plan, int c, T* rows, T* keep) {
 #ifdef T3TUNE_HAVE_SHUFFLEVECTOR

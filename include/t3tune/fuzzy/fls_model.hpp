@@ -1,6 +1,6 @@
 // A type-1, interval type-2 or type-3 fuzzy logic system (FLS) with triangular-based MFs on a full rule grid.
 //
-// This is the immutable description of ../shared/SPEC.md section 2: inputs with their MFs (centre `c`,
+// This is the immutable description of docs/definitions.md#the-fuzzy-system: inputs with their MFs (centre `c`,
 // upper half-width `wu`, lower half-width `wl`, 0 < wl <= wu, same unit as the input), K slices with levels
 // (al <= au in (0, 1]), and two consequent vectors (upper `wbar`, lower `wlow`) of one entry per rule.
 // Rules enumerate the grid with the LAST input varying fastest.
@@ -53,7 +53,7 @@ struct FlsModel {
   // (e.g. "inputs[1].lower_widths[3] = 2 > upper_widths[3] = 1.5") to *why.
   bool IsValid(std::string* why) const;
 
-  // Default slice levels of SPEC section 2: T3 (0.2,0.4),(0.5,0.7),(0.8,1.0); T2 and T1 (1,1).
+  // Default slice levels of docs/definitions.md#the-fuzzy-system: T3 (0.2,0.4),(0.5,0.7),(0.8,1.0); T2 and T1 (1,1).
   static std::vector<FlsSlice> DefaultSlices(FlsType type);
 
   // Evenly spaced centres over each [lo, hi], zero consequents, widths as multiples of the spacing:

@@ -1,4 +1,4 @@
-// Membership of one MF at one level `a` (SPEC section 2), written once for any scalar (double, ceres::Jet).
+// Membership of one MF at one level `a` (docs/definitions.md#the-fuzzy-system), written once for any scalar (double, ceres::Jet).
 //
 //   du = min(1, |x - c| / wu),  U_a = 1 - du^(1/a)
 //   dl = min(1, |x - c| / wl),  L_a = 1 - dl^a

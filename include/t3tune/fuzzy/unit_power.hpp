@@ -1,5 +1,5 @@
 // d^p for normalised distances d in [0, 1] at exponents p > 0 known in advance (the slice levels a and their
-// inverses 1/a of SPEC section 2), written once for any scalar (double, ceres::Jet).
+// inverses 1/a of docs/definitions.md#the-fuzzy-system), written once for any scalar (double, ceres::Jet).
 //
 //   UnitPowerPlan plan({0.2, 0.4, 0.5, 0.7, 0.8, 1.0});   // built once, e.g. by FlsLayout
 //   std::vector<double> scratch(UnitPowerScratchSize(plan, count));
@@ -18,7 +18,7 @@
 // instead of six pow() calls. Every route agrees with pow() to 1e-14 relative or 1e-16 absolute (exp(p log d)
 // loses relative accuracy as |p log d| grows, only for powers far below what 1 - d^p resolves).
 // Per job, its logs run as one batch, then all its exps as one (vectorised in the double evaluator).
-// d == 0 (an input exactly at a centre) gives 0 with zero derivative, as SPEC section 2 asks, so a Jet never
+// d == 0 (an input exactly at a centre) gives 0 with zero derivative, as docs/definitions.md#the-fuzzy-system asks, so a Jet never
 // meets log(0) or 0 * inf.
 #pragma once
 

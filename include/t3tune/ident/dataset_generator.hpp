@@ -1,5 +1,5 @@
-// Synthetic identification logs of the chained-form plant (SPEC section 1), integrated open loop with RK4
-// under persistently exciting inputs, in the log format of SPEC section 6 plus an F_true column.
+// Synthetic identification logs of the chained-form plant (docs/definitions.md#plant-and-reference), integrated open loop with RK4
+// under persistently exciting inputs, in the log format of docs/formats.md#log-csv plus an F_true column.
 //
 //   DatasetOptions o;                       // case-study F and d, 40 experiments of 0.5 s
 //   o.process_noise_variance = 0.05;

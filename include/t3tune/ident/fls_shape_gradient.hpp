@@ -9,13 +9,13 @@
 //   std::vector<int> ids;
 //   double y = g.Compute(x, row, &ids);         // row: ShapeSize() entries; row[id] set for id in ids
 //
-// The math (SPEC section 2 as evaluated by fls_evaluator.hpp): per level q, y = sum_q G_q N_q with
+// The math (docs/definitions.md#the-fuzzy-system as evaluated by fls_evaluator.hpp): per level q, y = sum_q G_q N_q with
 // G_q = weight_q / D_q, N_q = sum_l (U_lq wbar_l + L_lq wlow_l), D_q = prod_i SU_iq + prod_i SL_iq (SU_iq:
 // the sum of input i's upper memberships). For the membership M of slot (i, j) on one side at level q,
 //
 //   dy/dM_ijq = G_q (P_ijq - (N_q / D_q) prod_{k != i} S_kq),   P_ijq = sum_{l: l_i = j} prod_{k != i} M_k,l_k,q w_l
 //
-// and M = 1 - d^p with d = |x_c - c| / w, dM/dd = -p d^(p - 1) (0 at d = 0, SPEC's convention);
+// and M = 1 - d^p with d = |x_c - c| / w, dM/dd = -p d^(p - 1) (0 at d = 0, the definition's convention);
 // dd/dc = -sign(x_c - c) / w, dd/ds = -d, and for the lower width dd/dr = -d (1 - sigmoid(r)). An input
 // clamped to a centre c_m (x outside [min c, max c]) moves with c_m: dd_j/dc_m = sign(x_c - c_j) / w_j.
 // Only MFs whose upper support contains the clamped input are touched (ids lists their c, s, r in input

@@ -1,4 +1,4 @@
-// The samples an FLS is fitted to, prepared from a log (SPEC section 6):
+// The samples an FLS is fitted to, prepared from a log (docs/formats.md#log-csv):
 // - model inputs by column name (any log column, including t; never F_true);
 // - the target y = z3' - z2*u1, z3' from the smoothing differentiator per segment (equation error);
 // - the measured z3, its smoothed value, z2, u1 and t (output error integrates between samples);
@@ -17,9 +17,9 @@
 namespace t3tune {
 
 // Which quantity is fitted.
-//   kPlant: y = z3' - z2*u1 = F(z) + d, the plant frame of SPEC section 6 (the default);
+//   kPlant: y = z3' - z2*u1 = F(z) + d, the plant frame (docs/identification.md; the default);
 //   kError: y = e3' - e2*u1d - z2*(u1 - u1d) = F(z) - F(zd) + d, the error frame of the closed loop, which is
-//           what the controller's estimator needs (SPEC section 1). The log must have e1, e2, e3 (measured
+//           what the controller's estimator needs (docs/definitions.md#plant-and-reference). The log must have e1, e2, e3 (measured
 //           z - zd); u1d = exp(-5 t) is the reference input (sim/reference.hpp); F_true, when present, is
 //           read as the truth of that quantity. Only the equation-error method uses it.
 enum class IdentFrame { kPlant, kError };

@@ -1,4 +1,4 @@
-// A robot log for identification (SPEC section 6): a CSV with a header and at least the columns
+// A robot log for identification (docs/formats.md#log-csv): a CSV with a header and at least the columns
 // t, z1, z2, z3, u1, u2 (extra columns such as F_true are kept), read with strict validation.
 //
 //   IdentLog log = ReadIdentLog("robot.csv");          // throws InputError("robot.csv:17: ...")

@@ -1,4 +1,4 @@
-// Identification of a T1/T2/T3 FLS model of F + d from a log (SPEC section 6), fitted with Ceres.
+// Identification of a T1/T2/T3 FLS model of F + d from a log (docs/formats.md#log-csv), fitted with Ceres.
 //
 //   IdentLog log = ReadIdentLog("robot.csv");
 //   IdentifyOptions o;                      // T3, inputs z1,z2,z3, 3 MFs each, equation error
@@ -59,7 +59,7 @@ struct IdentifyOptions {
   FlsType type = FlsType::kT3;
   std::vector<std::string> inputs = {"z1", "z2", "z3"};  // log column names (t allowed, F_true not)
   std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
-  std::vector<FlsSlice> slices;      // empty: the SPEC defaults of the type
+  std::vector<FlsSlice> slices;      // empty: the default slices of the type (docs/definitions.md)
   IdentMethod method = IdentMethod::kEquationError;
   IdentFrame frame = IdentFrame::kPlant;  // what is fitted (ident_data.hpp); kError needs the equation error
   RobustLoss loss = RobustLoss::kNone;

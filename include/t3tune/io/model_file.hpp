@@ -1,4 +1,4 @@
-// The FLS model file of SPEC section 2 (JSON, "format": "t3fls/1"), read with full validation.
+// The FLS model file (docs/formats.md#model-file; JSON, "format": "t3fls/1"), read with full validation.
 //
 //   FlsModel m = ReadModelFile("model.json");     // throws InputError("model.json: inputs[0].centres: ...")
 //   WriteModelFile("copy.json", m);                // atomic; numbers round-trip exactly
