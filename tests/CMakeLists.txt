@@ -15,3 +15,9 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# docs/library.md's complete example, built against the installed package and run (in its own work dir).
+add_test(NAME library_guide
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/library_guide -DPROGRAM=my_robot
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_guide_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(library_guide PROPERTIES TIMEOUT 900)
