@@ -15,6 +15,7 @@
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "workflows/html_report.hpp"
 #include "workflows/model_plots.hpp"
 #include "workflows/run_plots.hpp"
 #include "workflows/table2_experiment.hpp"
@@ -270,6 +271,7 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   text += Line("Done in %.1f s.", Seconds(start));
   WriteFileAtomic(o.out_dir + "/report.txt", text);
   report.artefacts.push_back(o.out_dir + "/report.txt");
+  report.artefacts.push_back(WriteHtmlReport(o.out_dir, report));  // the page embeds the figures, links the rest
   return report;
 }
 
