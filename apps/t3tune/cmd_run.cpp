@@ -25,7 +25,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  t3tune run --out runs/case-study\n"
-      "  t3tune run --out runs/quick --evaluations 30 --seeds 3 --no-table\n"
+      "  t3tune run --out runs/quick --evaluations 10 --seeds 2 --no-table\n"
       "Writes identification/, tune/, export/, simulate/, compare/, plots/, report.txt and report.html under\n"
       "--out. The committed logs and the default spec are read from the t3tune sources.");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();

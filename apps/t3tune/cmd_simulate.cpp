@@ -91,7 +91,7 @@ void AddSimulateCommand(CLI::App& app) {
       "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, ...) and DIR/summary.json\n"
       "(columns, keys and units: docs/formats.md; config keys: docs/formats.md#sim-config-yaml).\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
-  cmd->add_option("--config", opts->config_path, "Simulation config (YAML; see docs/simulator.md)");
+  cmd->add_option("--config", opts->config_path, "Simulation config (YAML; keys and defaults: docs/formats.md#sim-config-yaml)");
   cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");
   cmd->add_option("--params", opts->params_path, "JSON with {\"gains\": {name: value}} applied on top");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
