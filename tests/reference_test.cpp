@@ -24,7 +24,7 @@ TEST(Reference, ClosedFormsSatisfyTheirOdes) {
     const double slope = (CaseStudyReference::CaseStudyZ3d(t + h) - CaseStudyReference::CaseStudyZ3d(t - h)) / (2 * h);
     EXPECT_NEAR(slope / CaseStudyReferencePtr()->Sample(t, &z3d, plant).zd_dot[2], 1.0, 1e-8) << t;
   }
-  // SPEC section 1: z3d grows like 0.32 e^t, about 7e3 at t = 10 s.
+  // docs/definitions.md#plant-and-reference: z3d grows like 0.32 e^t, about 7e3 at t = 10 s.
   EXPECT_NEAR(CaseStudyReference::CaseStudyZ3d(10.0) / std::exp(10.0), 0.3208, 1e-4);
 }
 

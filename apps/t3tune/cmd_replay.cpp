@@ -88,12 +88,15 @@ void AddReplayCommand(CLI::App& app) {
   auto opts = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand("replay", "Open-loop simulation of logged inputs (zero-order hold)");
   cmd->footer(
-      "Example:\n  t3tune replay --inputs inputs.csv --out states.csv\n"
-      "inputs.csv has columns t,u1,u2 (increasing t; u held until the next row). Without --config: the\n"
+      "Example:\n"
+      "  printf 't,u1,u2\\n0,1,0\\n0.5,1,0.5\\n1,0,0\\n' > inputs.csv\n"
+      "  t3tune replay --inputs inputs.csv --out states.csv\n"
+      "inputs.csv has columns t [s], u1 [m/s], u2 [1/s] (increasing t; u held until the next row). Without --config: the\n"
       "case-study plant with d, no noise, z(0) = [1, 0, 1], RK4 with dt = 1e-3. The output has t,z1,z2,z3 at each\n"
-      "input time. When inputs.csv also has z1,z2,z3 (a robot's log), z(0) is its first row and the RMSE\n"
-      "against the logged states is printed: with `plant: {kind: model, file: M.json}` in the config this\n"
-      "answers whether an identified model reproduces the log.");
+      "input time [s, m, 1, m] (docs/formats.md#inputs-csv). When inputs.csv also has z1,z2,z3 (a robot's log),\n"
+      "z(0) is its first row and the RMSE against the logged states is printed: with\n"
+      "`plant: {kind: model, file: M.json}` in the config this answers whether an identified model reproduces\n"
+      "the log.");
   cmd->add_option("--inputs", opts->inputs_path, "CSV with t,u1,u2")->required();
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML): scenario.plant, disturbance, "
                                                  "initial_error / initial_state, integrator, dt, cvode");

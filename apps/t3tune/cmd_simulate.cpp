@@ -94,14 +94,18 @@ void AddSimulateCommand(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Closed-loop simulation of the controller on the chained-form robot");
   cmd->footer(
-      "Examples:\n  t3tune simulate --out runs/sim                  # case study, default preset, T = 10 s\n"
+      "Examples:\n"
+      "  t3tune simulate --out runs/sim                  # case study, default preset, T = 10 s\n"
       "  t3tune simulate --preset paper --out runs/paper\n"
-      "  t3tune simulate --config tests/data/configs/noisy.yaml --params tuned.json --out runs/tuned\n"
+      "  printf 'scenario:\\n  measurement_noise: {variance: 0.01, seed: 3}\\n' > noisy.yaml\n"
+      "  t3tune export --preset default --out deploy --name ctrl\n"
+      "  t3tune simulate --config noisy.yaml --params deploy/ctrl_params.json --out runs/noisy\n"
       "Writes DIR/trajectory.csv (t, z, zd, e, u and its parts, sigma1, Fhat, F_true, the pose x, y, theta and\n"
-      "v, omega, the reference's xd, yd, thetad) and DIR/summary.json. A tuned.json given to --params brings\n"
-      "the scenario it was tuned on (plant, reference, ts) unless --config is given.\n"
+      "v, omega, the reference's xd, yd, thetad) and DIR/summary.json (columns, keys and units:\n"
+      "docs/formats.md; config keys: docs/formats.md#sim-config-yaml, plants and references: docs/scenarios.md).\n"
+      "A tuned.json given to --params brings the scenario it was tuned on unless --config is given.\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
-  cmd->add_option("--config", opts->config_path, "Simulation config (YAML; see docs/simulator.md)");
+  cmd->add_option("--config", opts->config_path, "Simulation config (YAML; keys and defaults: docs/formats.md#sim-config-yaml)");
   cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");
   cmd->add_option("--params", opts->params_path, "JSON with {\"gains\": {name: value}} applied on top");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();

@@ -172,7 +172,7 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
     if (!(config.anti_windup && clipped[ch] && outward)) st->uc += duc;
   }
 
-  // Adaptation of the consequents, SPEC section 3: w <- w + mu s xi Ts, projected onto [-w_max, w_max].
+  // Adaptation of the consequents, docs/definitions.md ("Online adaptation"): w <- w + mu s xi Ts, projected onto [-w_max, w_max].
   const double pred_error = e3 - st->e3_hat;
   if (parts.estimator && parts.adaptation) {
     double s = pred_error;

@@ -110,7 +110,7 @@ ControllerConfig MakeControllerConfig(ControllerPreset preset) {
   ControllerConfig c;
   c.preset = preset;
   if (preset == ControllerPreset::kDefault) return c;  // in-class defaults and GainInfo defaults
-  // The paper's literal composition (SPEC section 4, docs/controller.md): u1 = u1d + u_op + u_c,
+  // The paper's literal composition (docs/definitions.md, "Controller"; docs/controller.md): u1 = u1d + u_op + u_c,
   // u2 = u2d + u_c, u_op through u1 only, compensator on sigma1 = e2 + e3 with the zeta' term, sigma1' from
   // the model, adaptation by sigma1, Table 1's numbers.
   c.optimal_inputs = OptimalInputs::kU1;

@@ -34,13 +34,13 @@ enum class ControllerSignal { kE1, kE2, kE3, kZ1, kZ2, kZ3, kSigma1, kSigma1Dot 
 const char* ControllerSignalToString(ControllerSignal s);  // "e1", ..., "z3", "sigma1", "sigma1_dot"
 bool StringToControllerSignal(const std::string& name, ControllerSignal* s);
 
-// What the FLS estimates. kErrorDynamics: Delta = F(z) - F(zd) + d (SPEC section 1, the default).
+// What the FLS estimates. kErrorDynamics: Delta = F(z) - F(zd) + d (docs/definitions.md, "Plant and reference"; the default).
 // kPlant: F(z) + d, as an identified model of a log does; Delta_hat = FLS - F(zd), F(zd) = zd3' - zd2 * u1d.
 enum class EstimatorTarget { kErrorDynamics, kPlant };
 const char* EstimatorTargetToString(EstimatorTarget t);  // "error_dynamics", "plant"
 bool StringToEstimatorTarget(const std::string& name, EstimatorTarget* t);
 
-// The error signal s of the adaptation law w <- w + mu * s * xi * Ts (SPEC section 3).
+// The error signal s of the adaptation law w <- w + mu * s * xi * Ts (docs/definitions.md, "Online adaptation").
 // kSlidingVariable: sigma1 (the paper). kPredictionError: e3 - e3_hat of the controller's own e3 observer.
 // kTrackingError: (P e)_3, the Lyapunov-based law.
 enum class AdaptationSignal { kSlidingVariable, kPredictionError, kTrackingError };
@@ -65,7 +65,7 @@ enum class SigmaDotSource { kFiltered, kModel };
 const char* SigmaDotSourceToString(SigmaDotSource s);  // "filtered", "model"
 bool StringToSigmaDotSource(const std::string& name, SigmaDotSource* s);
 
-// Which parts are on (SPEC section 4: each can be switched off).
+// Which parts are on (docs/definitions.md, "Controller": each can be switched off).
 struct ControllerParts {
   bool feedforward = true;   // u = ud + ...
   bool optimal = true;       // Sontag/HJB law

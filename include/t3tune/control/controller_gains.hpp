@@ -1,4 +1,4 @@
-// Every tunable number of the controller (SPEC section 4), addressed by name so the tuner, tuning specs, configs
+// Every tunable number of the controller (docs/definitions.md, "Controller"), addressed by name so the tuner, tuning specs, configs
 // and parameter files can list them.
 //
 //   ControllerGains g;                          // in-class defaults = the `default` preset's values
@@ -33,7 +33,7 @@ enum class GainId : int {
   kSgnWidth,      // boundary layer of sgn(kappa): sgn(x) -> clamp(x / width, -1, 1)
   kDerivTau,      // time constant [s] of the first-order filter on the numerical derivative of sigma1
   kUc1Init, kUc2Init,  // initial values of the compensator integrator of u1 and u2 (Table 1: -5, -1)
-  // Estimator adaptation (SPEC section 3).
+  // Estimator adaptation (docs/definitions.md, "Online adaptation").
   kMu,            // learning rate
   kObserverGain,  // L of the e3 observer whose prediction error can drive the adaptation [1/s]
   kWMax,          // projection: every consequent kept in [-w_max, w_max]

@@ -1,4 +1,4 @@
-// The chained-form robot of SPEC section 1 with a pluggable unknown function F and disturbance d:
+// The chained-form robot of docs/definitions.md ("Plant and reference") with a pluggable unknown function F and disturbance d:
 //
 //   z1' = u1,   z2' = u2,   z3' = F(z) + z2*u1 + d(t) + w(t)      (w: process noise, added by the simulator)
 //
@@ -42,7 +42,7 @@ struct ChainedPlant {
   }
 
   // F(zd + e) - F(zd) without forming z, so the difference keeps full precision when zd3 is large
-  // (the case study: z1e + z2e (z2 + z2d) + z3e, SPEC section 1).
+  // (the case study: z1e + z2e (z2 + z2d) + z3e, docs/definitions.md ("Plant and reference")).
   template <typename T>
   T FDifference(const T* zd, const T* e) const {
     using std::sin;

@@ -1,9 +1,9 @@
-// The metrics of SPEC section 5, defined once and used by the simulator, the tuner, the reports and tests.
+// The metrics (docs/definitions.md, "Metrics"), defined once and used by the simulator, the tuner, the reports and tests.
 //
 // On the uniform output grid t_k = k Ts, k = 0..N (N Ts = T), with the inputs u_k held over [t_k, t_{k+1}),
 // k = 0..N-1, and |x| the Euclidean norm everywhere:
 //   tracking_rmse     sqrt(mean_k |e_k|^2)                       (true error, not the measured one)
-//   estimation_rmse   sqrt(mean_k (Fhat_k - truth_k)^2)          truth = F(z) - F(zd) + d (SPEC section 1)
+//   estimation_rmse   sqrt(mean_k (Fhat_k - truth_k)^2)          truth = F(z) - F(zd) + d (docs/definitions.md, "Plant and reference")
 //   energy            integral |u|^2 dt = sum_k |u_k|^2 Ts        (exact for held inputs)
 //   peak_u            max_k |u_k|
 //   saturated_fraction  share of control periods in which some input was clipped
