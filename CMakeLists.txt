@@ -14,6 +14,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(T3TUNE_WITH_OPENMP "Parallel rollouts with OpenMP" ON)
+# Scenario ensembles spread over MPI ranks (docs/distributed.md); on when an MPI library (Debian's Open MPI) is
+# found. Without it everything builds and runs on one process as before.
+find_package(MPI COMPONENTS C QUIET)
+option(T3TUNE_WITH_MPI "Rollouts spread over MPI ranks under mpirun" ${MPI_C_FOUND})
 option(T3TUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(T3TUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
@@ -26,6 +30,9 @@ find_package(CLI11 REQUIRED)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial)
 if(T3TUNE_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+if(T3TUNE_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
 endif()
 
 set(T3TUNE_WARNINGS -Wall -Wextra)
@@ -48,6 +55,14 @@ target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nl
 if(T3TUNE_WITH_OPENMP)
   target_link_libraries(t3tune PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(t3tune PUBLIC T3TUNE_WITH_OPENMP=1)
+endif()
+if(T3TUNE_WITH_MPI)
+  # Only the executor sources see MPI (its headers, T3TUNE_WITH_MPI); the public headers do not depend on it.
+  target_link_libraries(t3tune PRIVATE $<LINK_ONLY:MPI::MPI_C>)
+  set_source_files_properties(src/tune/mpi_executor.cpp src/tune/scenario_executor.cpp PROPERTIES
+    INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}"
+    COMPILE_DEFINITIONS "T3TUNE_WITH_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")  # the C API only
+  set(T3TUNE_FIND_MPI "find_dependency(MPI COMPONENTS C)")
 endif()
 
 # The program's workflows (main job, Table 2 experiment, plots): part of the program, not of the library.
@@ -72,7 +87,7 @@ install(TARGETS t3tune_app RUNTIME DESTINATION bin)
 install(DIRECTORY include/ DESTINATION include)
 install(EXPORT t3tuneTargets NAMESPACE t3tune:: DESTINATION lib/cmake/t3tune)
 # Package config: consumers call find_package(t3tune) and link t3tune::t3tune.
-file(WRITE ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake [=[
+file(WRITE ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake.in [=[
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)
 find_dependency(Ceres)
@@ -81,8 +96,10 @@ find_dependency(NLopt)
 find_dependency(yaml-cpp)
 find_dependency(SUNDIALS COMPONENTS cvode nvecserial)
 find_dependency(OpenMP COMPONENTS CXX)
+@T3TUNE_FIND_MPI@
 include("${CMAKE_CURRENT_LIST_DIR}/t3tuneTargets.cmake")
 ]=])
+configure_file(${PROJECT_BINARY_DIR}/t3tuneConfig.cmake.in ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake @ONLY)
 include(CMakePackageConfigHelpers)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/t3tuneConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake ${PROJECT_BINARY_DIR}/t3tuneConfigVersion.cmake

@@ -8,6 +8,10 @@ target_compile_definitions(t3tune_tests PRIVATE
   T3TUNE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   T3TUNE_BINARY="$<TARGET_FILE:t3tune_app>")
 add_dependencies(t3tune_tests t3tune_app)
+if(T3TUNE_WITH_MPI)
+  # The MPI tests (mpi_*_test.cpp) start the program under this mpirun; without it they are skipped.
+  target_compile_definitions(t3tune_tests PRIVATE T3TUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(t3tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The exported package works for a consumer: install into a scratch prefix, build tests/install_consumer, run it.

@@ -21,6 +21,7 @@
 #include "t3tune/tune/aggregate.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
+#include "tune_cli_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -30,41 +31,10 @@ namespace fs = std::filesystem;
 const std::string kSpecs = std::string(T3TUNE_TEST_DATA_DIR) + "/specs";
 const std::string kPaperSpec = std::string(T3TUNE_SOURCE_DIR) + "/tuning/paper.yaml";
 
-std::string FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("t3tune_tune_cli_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-// Starts the program with stdout and stderr sent to DIR/stdout.txt and DIR/stderr.txt.
-pid_t Spawn(const std::vector<std::string>& args, const std::string& log_dir) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string out = log_dir + "/stdout.txt", err = log_dir + "/stderr.txt";
-    if (std::freopen(out.c_str(), "w", stdout) == nullptr || std::freopen(err.c_str(), "w", stderr) == nullptr) {
-      ::_exit(127);
-    }
-    std::vector<char*> argv;
-    std::string binary = T3TUNE_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
-}
-
-int RunProgram(const std::vector<std::string>& args, const std::string& log_dir) { return Wait(Spawn(args, log_dir)); }
+std::string FreshDir(const std::string& name) { return test::FreshDir("t3tune_tune_cli_test", name); }
+using test::RunProgram;
+using test::Spawn;
+using test::Wait;
 
 std::string Read(const std::string& path) { return ReadFileToString(path); }
 
@@ -122,8 +92,9 @@ TEST(TuneCli, OneAndTwoThreadsWriteIdenticalBytes) {
   EXPECT_EQ(Read(two + "/stderr.txt"), "");
   EXPECT_EQ(Read(one + "/tuned.json"), Read(two + "/tuned.json"));
   EXPECT_EQ(Read(one + "/history.csv"), Read(two + "/history.csv"));
-  EXPECT_EQ(ReadJsonFile(one + "/summary.json").at("threads"), 1);
-  EXPECT_EQ(ReadJsonFile(two + "/summary.json").at("threads"), 2);
+  EXPECT_EQ(Read(one + "/summary.json"), Read(two + "/summary.json"));
+  EXPECT_EQ(ReadJsonFile(one + "/session.json").at("threads_per_process"), 1);
+  EXPECT_EQ(ReadJsonFile(two + "/session.json").at("threads_per_process"), 2);
   EXPECT_EQ(ReadJsonFile(two + "/summary.json").at("evaluations"), 41);  // the spec's 40 plus the initial point
 }
 
@@ -156,7 +127,8 @@ TEST(TuneCli, SigintThenResumeEndsWhereAnUninterruptedRunEnds) {
   ASSERT_EQ(RunProgram(args, cut), 0) << Read(cut + "/stderr.txt");
   EXPECT_EQ(Read(cut + "/tuned.json"), Read(ref + "/tuned.json"));
   EXPECT_EQ(Read(cut + "/history.csv"), Read(ref + "/history.csv"));
-  const nlohmann::json resumed = ReadJsonFile(cut + "/summary.json");
+  EXPECT_EQ(Read(cut + "/summary.json"), Read(ref + "/summary.json"));
+  const nlohmann::json resumed = ReadJsonFile(cut + "/session.json");
   EXPECT_EQ(resumed.at("replayed_evaluations"), done);
   EXPECT_EQ(resumed.at("rollouts"), 4 * (total - done));
 }

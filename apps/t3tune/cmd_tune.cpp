@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
@@ -52,7 +53,7 @@ void RunTune(const TuneCliOptions& o) {
                      TuneAlgorithmNames() + ")");
   }
   const unsigned hw = std::thread::hardware_concurrency();
-  options.num_threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
+  options.num_threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);  // per MPI rank
   if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
   if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
   if (o.starts > 0) options.num_starts = o.starts;
@@ -65,7 +66,15 @@ void RunTune(const TuneCliOptions& o) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError(spec_path + " (with the command-line overrides): " + why);
 
+  // Under mpirun every rank reads the spec (above) itself; ranks > 0 then only simulate their share of each
+  // candidate's scenarios, rank 0 runs the optimiser and alone writes files (checkpoint included).
+  std::unique_ptr<ScenarioExecutor> executor = MakeScenarioExecutor(options.num_threads);
   RolloutProblem problem(spec);
+  if (!executor->IsCoordinator()) {
+    executor->Serve(&problem);
+    return;
+  }
+  options.executor = executor.get();
   TuneSummary summary;
   g_stop = false;
   auto* previous = std::signal(SIGINT, OnSigint);
@@ -77,14 +86,15 @@ void RunTune(const TuneCliOptions& o) {
   }
   std::signal(SIGINT, previous);
 
+  executor.reset();  // the other ranks stop (and MPI is finalised) before any exit below
   if (summary.history.empty()) {
     std::fprintf(stderr, "t3tune tune: interrupted before the first evaluation finished; nothing written\n");
     std::exit(kExitInterrupted);
   }
   WriteTuneOutputs(o.out_dir, spec, summary);
   std::printf("t3tune tune: %s", summary.FullReport().c_str());
-  std::printf("  wrote %s/tuned.json, %s/history.csv, %s/summary.json\n", o.out_dir.c_str(), o.out_dir.c_str(),
-              o.out_dir.c_str());
+  std::printf("  wrote %s/tuned.json, %s/history.csv, %s/summary.json, %s/session.json\n", o.out_dir.c_str(),
+              o.out_dir.c_str(), o.out_dir.c_str(), o.out_dir.c_str());
   if (summary.termination == TuneTermination::kInterrupted) {
     std::fflush(stdout);
     std::fprintf(stderr, "t3tune tune: interrupted; the best so far is written. Continue with --resume.\n");
@@ -106,13 +116,15 @@ void AddTuneCommand(CLI::App& app) {
       "  t3tune tune --spec tuning/robust.yaml --out runs/robust --threads 2 --seed 3\n"
       "  t3tune tune --out runs/tune --resume                 # continue after Ctrl-C\n"
       "  t3tune simulate --params runs/tune/tuned.json --out runs/tuned   # re-simulate the result\n"
-      "Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json and DIR/checkpoint.json. The result does not depend\n"
-      "on --threads. Ctrl-C stops cleanly (exit status 130) keeping the best so far; --resume then ends exactly\n"
-      "where the uninterrupted run would. Algorithms: " + TuneAlgorithmNames() + ".");
+      "  mpirun -np 4 t3tune tune --out runs/tune --threads 2 # 4 MPI ranks x 2 threads\n"
+      "Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json (the result: the same bytes for any --threads and\n"
+      "any number of MPI ranks), DIR/session.json (where and how long) and DIR/checkpoint.json. Ctrl-C stops\n"
+      "cleanly (exit status 130) keeping the best so far; --resume then ends exactly where the uninterrupted run\n"
+      "would, with any layout. Algorithms: " + TuneAlgorithmNames() + ".");
   cmd->add_option("--config", opts->config_path, "Base simulation config (YAML); overrides the spec's config:");
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
   cmd->add_option("--out", opts->out_dir, "Output directory")->required();
-  cmd->add_option("--threads", opts->threads, "Threads for the rollouts (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", opts->threads, "Threads for the rollouts, per MPI rank (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opts->seed, "Seed of the start design and the stochastic algorithms")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-evaluations", opts->max_evaluations, "Evaluation budget (overrides the spec)")

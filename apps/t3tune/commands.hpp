@@ -15,6 +15,7 @@ void AddIdentifyCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddReplayCommand(CLI::App& app);
 void AddTuneCommand(CLI::App& app);
+void AddValidateCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
 
 }  // namespace t3tune::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   t3tune::app::AddSimulateCommand(app);
   t3tune::app::AddReplayCommand(app);
   t3tune::app::AddTuneCommand(app);
+  t3tune::app::AddValidateCommand(app);
   t3tune::app::AddExportCommand(app);
   try {
     app.parse(argc, argv);

@@ -104,11 +104,6 @@ nlohmann::json TuneSummaryJson(const TuningSpec& spec, const TuneSummary& s) {
           {"message", s.message},
           {"evaluations", s.evaluations},
           {"best_evaluation", s.best_evaluation},
-          {"replayed_evaluations", s.replayed_evaluations},
-          {"rollouts", s.rollouts},
-          {"wall_seconds", s.wall_seconds},
-          {"session_seconds", s.session_seconds},
-          {"threads", s.num_threads},
           {"seed", s.seed},
           {"num_starts", s.num_starts},
           {"starts", starts},
@@ -118,10 +113,24 @@ nlohmann::json TuneSummaryJson(const TuningSpec& spec, const TuneSummary& s) {
           {"spec_path", spec.path}};
 }
 
+nlohmann::json TuneSessionJson(const TuneSummary& s) {
+  const ExecutorStats& e = s.executor;
+  return {{"processes", s.num_processes},
+          {"threads_per_process", s.num_threads},
+          {"replayed_evaluations", s.replayed_evaluations},
+          {"rollouts", s.rollouts},
+          {"wall_seconds", s.wall_seconds},
+          {"session_seconds", s.session_seconds},
+          {"bytes_sent", e.bytes_sent},
+          {"bytes_received", e.bytes_received},
+          {"coordinator_wait_seconds", e.wait_seconds}};
+}
+
 void WriteTuneOutputs(const std::string& dir, const TuningSpec& spec, const TuneSummary& summary) {
   WriteJsonFileAtomic(dir + "/tuned.json", TunedParametersJson(spec, summary));
   WriteCsvAtomic(dir + "/history.csv", TuneHistoryTable(summary));
   WriteJsonFileAtomic(dir + "/summary.json", TuneSummaryJson(spec, summary));
+  WriteJsonFileAtomic(dir + "/session.json", TuneSessionJson(summary));
 }
 
 }  // namespace t3tune

@@ -15,13 +15,14 @@
 #include "progress_meter.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/start_design.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
 
-// The only OpenMP in the tuner; without it the same code runs the tasks in place, in order.
+// The tuner's OpenMP: the starts as tasks (the executor adds each candidate's scenarios as tasks below them).
+// Without OpenMP the same code runs the tasks in place, in order.
 #ifdef T3TUNE_WITH_OPENMP
-#include <omp.h>
 #define T3TUNE_OMP(directive) _Pragma(#directive)
 #else
 #define T3TUNE_OMP(directive)
@@ -29,23 +30,6 @@
 
 namespace t3tune {
 namespace {
-
-int ThreadIndex() {
-#ifdef T3TUNE_WITH_OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-
-int UsableThreads(int requested) {
-#ifdef T3TUNE_WITH_OPENMP
-  return requested;
-#else
-  (void)requested;
-  return 1;
-#endif
-}
 
 nlopt_algorithm ToNlopt(TuneAlgorithm a) {
   switch (a) {
@@ -119,7 +103,7 @@ class TuneRun {
   static double Objective(unsigned n, const double* u, double* grad, void* data);
   double Evaluate(StartState* st, const double* u);
   void RunStart(StartState* st);
-  // Evaluates every scenario at x as tasks, fills outcomes and the aggregate; false when cut short.
+  // Evaluates every scenario at x through the executor, fills outcomes and the aggregate; false when cut short.
   bool EvaluateCandidate(EvaluationRecord* rec);
   void Record(StartState* st, EvaluationRecord rec);
   bool StopNow();
@@ -139,6 +123,8 @@ class TuneRun {
 
   const TuneOptions& options_;
   TuningProblem* problem_;
+  std::unique_ptr<ScenarioExecutor> own_executor_;  // when the options name none
+  ScenarioExecutor* executor_ = nullptr;
   std::vector<TuningVariable> vars_;
   int num_scenarios_ = 0;
   int threads_ = 1;
@@ -178,28 +164,14 @@ bool TuneRun::StopNow() {
 }
 
 bool TuneRun::EvaluateCandidate(EvaluationRecord* rec) {
-  rec->outcomes.assign(static_cast<size_t>(num_scenarios_), ScenarioOutcome{});
-  std::atomic<bool> cut{false};
-  std::atomic<bool>* cut_ptr = &cut;
-  for (int s = 0; s < num_scenarios_; ++s) {
-    T3TUNE_OMP(omp task firstprivate(s, rec, cut_ptr))
-    {
-      if (StopNow()) {
-        cut_ptr->store(true);
-      } else {
-        try {
-          rec->outcomes[static_cast<size_t>(s)] = problem_->EvaluateScenario(rec->x, s, ThreadIndex());
-          rollouts_.fetch_add(1);
-        } catch (...) {
-          SaveError(std::current_exception());
-          cut_ptr->store(true);
-        }
-      }
-    }
+  try {
+    if (!executor_->Evaluate(rec->x, &rec->outcomes, [this] { return StopNow(); })) return false;
+  } catch (...) {
+    SaveError(std::current_exception());
+    return false;
   }
-  T3TUNE_OMP(omp taskwait)
-  if (cut.load()) return false;
-  // The reduction, in scenario order: the same bytes whichever thread ran which rollout.
+  rollouts_.fetch_add(num_scenarios_);
+  // The reduction, in scenario order: the same bytes whichever thread or process ran which rollout.
   rec->scenario_costs.resize(rec->outcomes.size());
   rec->num_diverged = 0;
   for (size_t s = 0; s < rec->outcomes.size(); ++s) {
@@ -350,7 +322,13 @@ void TuneRun::Run(TuneSummary* summary) {
     if (!IsValidVariable(v, &why)) throw std::invalid_argument("Tune: " + why);
   }
   if (num_scenarios_ < 1) throw std::invalid_argument("Tune: the problem has no scenarios");
-  threads_ = UsableThreads(options_.num_threads);
+  if (options_.executor != nullptr) {
+    executor_ = options_.executor;
+  } else {
+    own_executor_ = MakeThreadExecutor(options_.num_threads);
+    executor_ = own_executor_.get();
+  }
+  threads_ = executor_->NumThreads();
   identity_ = RunIdentity(options_, vars_, num_scenarios_, problem_->Fingerprint());
 
   if (options_.resume) {
@@ -369,7 +347,7 @@ void TuneRun::Run(TuneSummary* summary) {
     }
     prior_elapsed_ = resume_.elapsed_seconds;
   }
-  problem_->PrepareThreads(threads_);
+  executor_->Prepare(problem_);
 
   const int budget = options_.max_evaluations;
   meter_ = std::make_unique<ProgressMeter>(options_.show_progress, budget + 1, options_.max_wall_seconds);
@@ -422,9 +400,12 @@ void TuneRun::Run(TuneSummary* summary) {
       }
     }
     if (have_initial) {
+      // An executor that takes one candidate at a time (MPI) gets the starts one after the other: each start
+      // is a pure function of its seed, so only the order of the work changes, never the history.
+      const bool concurrent = executor_->AllowsConcurrentEvaluations();
       for (int s = 0; s < options_.num_starts; ++s) {
         StartState* st = &starts_[static_cast<size_t>(s)];
-        T3TUNE_OMP(omp task firstprivate(st))
+        T3TUNE_OMP(omp task firstprivate(st) if (concurrent))
         {
           try {
             RunStart(st);
@@ -455,6 +436,8 @@ void TuneRun::Run(TuneSummary* summary) {
   out.aggregate = options_.aggregate;
   out.quantile = options_.quantile;
   out.num_threads = threads_;
+  out.num_processes = executor_->NumProcesses();
+  out.executor = executor_->Stats();
   out.num_starts = options_.num_starts;
   out.seed = options_.seed;
   for (const TuningVariable& v : vars_) out.variable_names.push_back(v.name);
@@ -575,9 +558,10 @@ std::string TuneSummary::BriefReport() const {
   char buf[512];
   const double drop = initial.cost != 0.0 ? 100.0 * (initial.cost - best.cost) / std::fabs(initial.cost) : 0.0;
   std::snprintf(buf, sizeof(buf),
-                "%s x%d: cost %.6g -> %.6g (%.1f %% lower) in %d evaluations (%d replayed), %s on %d thread(s): %s",
+                "%s x%d: cost %.6g -> %.6g (%.1f %% lower) in %d evaluations (%d replayed), %s on %d process(es) x %d "
+                "thread(s): %s",
                 TuneAlgorithmToString(algorithm), num_starts, initial.cost, best.cost, drop, evaluations,
-                replayed_evaluations, FormatDuration(wall_seconds).c_str(), num_threads,
+                replayed_evaluations, FormatDuration(wall_seconds).c_str(), num_processes, num_threads,
                 TuneTerminationToString(termination));
   return buf;
 }

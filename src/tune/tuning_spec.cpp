@@ -7,6 +7,7 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/tune/scenario_sampling.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
 
 namespace t3tune {
@@ -180,9 +181,135 @@ Scenario ParseMember(const YAML::Node& merged, const std::string& source) {
   return ParseSimConfig(YAML::Dump(doc), source, "").scenario;
 }
 
+// scenarios.generate: `count` members whose keys are drawn from distributions (docs/tuning.md, "Generated
+// ensembles"). Each key is a scenario key or a dotted path into one (measurement_noise.variance).
+struct SampledKey {
+  std::vector<std::string> path;
+  SpecNode where;
+  enum Kind { kUniform, kNormal, kInteger, kChoice } kind;
+  bool vector = false;                          // a list of ranges: a list value
+  std::vector<std::pair<double, double>> ranges;  // (lower, upper) or (mean, stddev)
+  bool clip = false;
+  double clip_lo = 0.0, clip_hi = 0.0;
+  YAML::Node choices;
+};
+
+std::pair<double, double> ReadPair(const SpecNode& n, bool is_normal) {
+  if (!n.node().IsSequence() || n.node().size() != 2) {
+    n.Fail(is_normal ? "expected [mean, stddev]" : "expected [lower, upper]");
+  }
+  const double a = n.At(0).Number(), b = n.At(1).Number();
+  if (is_normal && !(b >= 0.0)) n.At(1).Fail("stddev " + FormatDouble(b) + " < 0");
+  if (!is_normal && !(a <= b)) n.Fail("lower " + FormatDouble(a) + " > upper " + FormatDouble(b));
+  return {a, b};
+}
+
+SampledKey ReadSampledKey(const SpecNode& n, const std::string& name) {
+  static const char* kForms = "expected a distribution: {uniform: [lo, hi]}, {normal: [mean, stddev]} (optional "
+                              "clip: [lo, hi]), {integer: [lo, hi]} or {choice: [values...]}";
+  SampledKey k{{}, n, SampledKey::kUniform, false, {}, false, 0.0, 0.0, YAML::Node()};
+  for (size_t start = 0;;) {
+    const size_t dot = name.find('.', start);
+    k.path.push_back(name.substr(start, dot - start));
+    if (k.path.back().empty()) n.Fail("empty key in the dotted path '" + name + "'");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!n.node().IsMap()) n.Fail(kForms);
+  n.CheckKeys({"uniform", "normal", "integer", "choice", "clip"});
+  const int forms = n.Has("uniform") + n.Has("normal") + n.Has("integer") + n.Has("choice");
+  if (forms != 1) n.Fail(kForms);
+  if (n.Has("choice")) {
+    const SpecNode c = n.Child("choice");
+    if (!c.node().IsSequence() || c.node().size() == 0) c.Fail("expected a non-empty list of values");
+    k.kind = SampledKey::kChoice;
+    k.choices = c.node();
+  } else if (n.Has("integer")) {
+    k.kind = SampledKey::kInteger;
+    const SpecNode r = n.Child("integer");
+    k.ranges.push_back(ReadPair(r, false));
+    for (double v : {k.ranges[0].first, k.ranges[0].second}) {
+      if (v != std::floor(v) || std::fabs(v) > 9007199254740991.0) r.Fail("expected integer bounds");
+    }
+  } else {
+    const bool normal = n.Has("normal");
+    k.kind = normal ? SampledKey::kNormal : SampledKey::kUniform;
+    const SpecNode r = n.Child(normal ? "normal" : "uniform");
+    if (r.node().IsSequence() && r.node().size() > 0 && r.node()[0].IsSequence()) {
+      k.vector = true;
+      for (size_t i = 0; i < r.node().size(); ++i) k.ranges.push_back(ReadPair(r.At(i), normal));
+    } else {
+      k.ranges.push_back(ReadPair(r, normal));
+    }
+  }
+  if (n.Has("clip")) {
+    if (k.kind != SampledKey::kNormal) n.Child("clip").Fail("only meaningful with normal");
+    const std::pair<double, double> c = ReadPair(n.Child("clip"), false);
+    k.clip = true;
+    k.clip_lo = c.first;
+    k.clip_hi = c.second;
+  }
+  return k;
+}
+
+YAML::Node Draw(const SampledKey& k, std::uint64_t* state) {
+  const auto one = [&](const std::pair<double, double>& r) {
+    if (k.kind == SampledKey::kUniform) return SampleUniform(state, r.first, r.second);
+    const double v = SampleNormal(state, r.first, r.second);
+    return k.clip ? std::min(std::max(v, k.clip_lo), k.clip_hi) : v;
+  };
+  switch (k.kind) {
+    case SampledKey::kChoice:
+      return YAML::Clone(k.choices[static_cast<size_t>(SampleIndex(state, k.choices.size()))]);
+    case SampledKey::kInteger: {
+      const auto lo = static_cast<long long>(k.ranges[0].first), hi = static_cast<long long>(k.ranges[0].second);
+      return YAML::Node(lo + static_cast<long long>(SampleIndex(state, static_cast<std::uint64_t>(hi - lo) + 1)));
+    }
+    default: break;
+  }
+  if (!k.vector) return YAML::Node(one(k.ranges[0]));
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const auto& r : k.ranges) list.push_back(one(r));
+  return list;
+}
+
+void GenerateMembers(const SpecNode& g, const YAML::Node& base,
+                     std::vector<std::pair<std::string, YAML::Node>>* members) {
+  if (!g.node().IsMap()) g.Fail("expected a mapping: count, seed and scenario keys with distributions");
+  if (!g.Has("count")) g.Fail("missing 'count'");
+  const long count = g.Child("count").Integer(1, 10000000);
+  const std::uint64_t seed =
+      g.Has("seed") ? static_cast<std::uint64_t>(g.Child("seed").Integer(0, 9007199254740991L)) : 1;
+  std::vector<SampledKey> keys;
+  for (const auto& kv : g.node()) {
+    const std::string name = kv.first.as<std::string>();
+    if (name == "count" || name == "seed") continue;
+    keys.push_back(ReadSampledKey(g.Sub(kv.second, g.key() + "." + name), name));
+  }
+  if (keys.empty()) g.Fail("no scenario key to sample (e.g. initial_error: {uniform: [[-1, 1], [-1, 1], [-1, 1]]})");
+  for (long m = 0; m < count; ++m) {
+    std::uint64_t state = MemberSampleState(seed, static_cast<std::uint64_t>(m));
+    YAML::Node over(YAML::NodeType::Map);
+    for (const SampledKey& k : keys) {
+      YAML::Node value = Draw(k, &state);  // drawn in the spec's key order
+      for (size_t i = k.path.size(); i-- > 1;) {
+        YAML::Node wrap(YAML::NodeType::Map);
+        wrap[k.path[i]] = value;
+        value = wrap;
+      }
+      over = Merge(over, [&] {
+        YAML::Node top(YAML::NodeType::Map);
+        top[k.path[0]] = value;
+        return top;
+      }());
+    }
+    members->emplace_back(g.Where() + ": " + g.key() + " (member " + std::to_string(m) + ")", Merge(base, over));
+  }
+}
+
 void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const ControllerConfig& controller,
                    std::vector<SpecScenario>* out) {
-  n.CheckKeys({"base", "vary", "list"});
+  n.CheckKeys({"base", "vary", "generate", "list"});
   // yaml-cpp nodes are handles (assignment rebinds shared data), so every merge builds a new node.
   const YAML::Node from_config = Merge(YAML::Node(YAML::NodeType::Map), config_scenario);
   if (n.Has("base") && !n.Child("base").node().IsMap()) n.Child("base").Fail("expected a mapping of scenario keys");
@@ -217,6 +344,7 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
       members.emplace_back(v.Where() + ": " + v.key() + " (" + what + ")", Merge(base, over));
     }
   }
+  if (n.Has("generate")) GenerateMembers(n.Child("generate"), base, &members);
   std::vector<std::string> names;
   for (size_t m = 0; m < members.size(); ++m) names.push_back("s" + std::to_string(m));
   if (n.Has("list")) {
@@ -236,7 +364,7 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
       names.push_back(name);
     }
   }
-  if (members.empty()) n.Fail("the ensemble is empty (give scenarios.vary and/or scenarios.list)");
+  if (members.empty()) n.Fail("the ensemble is empty (give scenarios.vary, scenarios.generate and/or scenarios.list)");
   std::set<std::string> seen;
   for (size_t m = 0; m < members.size(); ++m) {
     if (!seen.insert(names[m]).second) n.Fail("two members are named '" + names[m] + "'");
@@ -257,10 +385,8 @@ void ReadBudget(const SpecNode& n, TuneOptions* o) {
   if (n.Has("max_wall_seconds")) o->max_wall_seconds = n.Child("max_wall_seconds").NonNegative();
 }
 
-}  // namespace
-
-TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                           const std::string& config_override) {
+TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                     const std::string& config_override, bool for_validation) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -289,11 +415,14 @@ TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& sour
     if (doc.IsMap() && doc["scenario"]) config_scenario = doc["scenario"];
   }
 
-  if (!top.Has("variables")) top.Fail("missing 'variables'");
+  // A validation spec may be a tuning spec: its variables are then checked, not used.
+  if (!top.Has("variables") && !for_validation) top.Fail("missing 'variables'");
   const SpecNode vars = top.Child("variables");
-  if (!vars.node().IsSequence() || vars.node().size() == 0) vars.Fail("expected a non-empty list of gains");
+  if (top.Has("variables") && (!vars.node().IsSequence() || vars.node().size() == 0)) {
+    vars.Fail("expected a non-empty list of gains");
+  }
   std::set<std::string> names;
-  for (size_t i = 0; i < vars.node().size(); ++i) {
+  for (size_t i = 0; top.Has("variables") && i < vars.node().size(); ++i) {
     const TunedGain g = ReadVariable(vars.At(i), base.controller.gains);
     if (!names.insert(g.variable.name).second) vars.At(i).Fail("gain '" + g.variable.name + "' listed twice");
     spec.variables.push_back(g);
@@ -337,10 +466,30 @@ TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& sour
   return spec;
 }
 
+}  // namespace
+
+TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                           const std::string& config_override) {
+  return ParseSpec(yaml_text, source, base_dir, config_override, false);
+}
+
+TuningSpec ParseValidationSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                               const std::string& config_override) {
+  TuningSpec spec = ParseSpec(yaml_text, source, base_dir, config_override, true);
+  spec.variables.clear();
+  return spec;
+}
+
 TuningSpec ReadTuningSpec(const std::string& path, const std::string& config_override) {
   const std::string text = ReadFileToString(path);
   const size_t slash = path.find_last_of('/');
   return ParseTuningSpec(text, path, slash == std::string::npos ? "" : path.substr(0, slash), config_override);
+}
+
+TuningSpec ReadValidationSpec(const std::string& path, const std::string& config_override) {
+  const std::string text = ReadFileToString(path);
+  const size_t slash = path.find_last_of('/');
+  return ParseValidationSpec(text, path, slash == std::string::npos ? "" : path.substr(0, slash), config_override);
 }
 
 nlohmann::json TuningSpecToJson(const TuningSpec& spec) {

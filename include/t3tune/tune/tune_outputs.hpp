@@ -6,9 +6,14 @@
 //                 on the thread count or the machine, so runs that differ only in --threads give the same bytes.
 //   history.csv   one row per evaluation: evaluation, start (-1 = initial), index_in_start, cost, best_cost,
 //                 num_diverged, one column per variable, one cost column per scenario (cost_<name>).
-//   summary.json  initial_cost, best_cost, improvement, algorithm, termination, evaluations, rollouts,
-//                 wall_seconds, threads, seed, starts, variables (initial and best) and the per-scenario
-//                 breakdown before and after (cost, diverged, every term), plus the resolved spec.
+//   summary.json  initial_cost, best_cost, improvement, algorithm, termination, evaluations, seed, starts,
+//                 variables (initial and best) and the per-scenario breakdown before and after (cost, diverged,
+//                 every term), plus the resolved spec. Like tuned.json and history.csv it is the same bytes for
+//                 any threads x MPI ranks layout and for a resumed run.
+//   session.json  what this session did where (not part of the result): processes, threads_per_process,
+//                 replayed_evaluations, rollouts (simulated this session), wall_seconds (all sessions),
+//                 session_seconds, bytes_sent / bytes_received by MPI rank 0, coordinator_wait_seconds (rank 0
+//                 waiting for the other ranks).
 #pragma once
 
 #include <string>
@@ -26,8 +31,9 @@ constexpr const char* kTunedFormat = "t3tune-tuned/1";
 nlohmann::json TunedParametersJson(const TuningSpec& spec, const TuneSummary& summary);
 CsvTable TuneHistoryTable(const TuneSummary& summary);
 nlohmann::json TuneSummaryJson(const TuningSpec& spec, const TuneSummary& summary);
+nlohmann::json TuneSessionJson(const TuneSummary& summary);
 
-// Writes DIR/tuned.json, DIR/history.csv and DIR/summary.json. Needs a non-empty history.
+// Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json and DIR/session.json. Needs a non-empty history.
 void WriteTuneOutputs(const std::string& dir, const TuningSpec& spec, const TuneSummary& summary);
 
 }  // namespace t3tune

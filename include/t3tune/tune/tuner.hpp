@@ -17,7 +17,9 @@
 // - Evaluation 0 is the problem's initial point (its cost is `initial_cost`); it is not charged to the budget.
 // - `num_starts` independent NLopt runs follow: start 0 from the initial point, the others from a seeded Latin
 //   hypercube (start_design.hpp); each gets an equal share of `max_evaluations`. Starts run as OpenMP tasks and
-//   each candidate's scenarios as tasks below them, one workspace per thread (TuningProblem::PrepareThreads).
+//   a ScenarioExecutor (scenario_executor.hpp) runs each candidate's scenarios: by default as tasks below them,
+//   one workspace per thread (TuningProblem::PrepareThreads); under MPI spread over the ranks, the starts then
+//   one after the other on rank 0.
 // - Determinism: every evaluation is a pure function of the point, NLopt's RNG is seeded per start, and the
 //   history is ordered (initial, start 0, start 1, ...) whatever thread ran what. The best is the lowest cost in
 //   that order (the earliest on ties). Only the wall-time budget makes a run depend on the machine.
@@ -37,6 +39,7 @@
 
 #include "t3tune/tune/aggregate.hpp"
 #include "t3tune/tune/evaluation_record.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/tune_algorithm.hpp"
 #include "t3tune/tune/tuning_problem.hpp"
 
@@ -47,7 +50,8 @@ struct TuneOptions {
   int num_starts = 1;
   int max_evaluations = 200;       // over all starts, the initial evaluation excluded; > 0
   double max_wall_seconds = 0.0;   // 0: no limit; counts the time of previous sessions of a resumed run
-  int num_threads = 1;             // > 0; 1 without OpenMP
+  int num_threads = 1;             // > 0; 1 without OpenMP; read only when `executor` is null
+  ScenarioExecutor* executor = nullptr;  // who runs the rollouts (MPI, ...); null: num_threads OpenMP threads
   std::uint64_t seed = 1;          // start design and NLopt's RNG
   TuneAggregate aggregate = TuneAggregate::kMean;
   double quantile = 0.9;           // in [0, 1], for kQuantile
@@ -85,7 +89,9 @@ struct TuneSummary {
   TuneAlgorithm algorithm = TuneAlgorithm::kBobyqa;
   TuneAggregate aggregate = TuneAggregate::kMean;
   double quantile = 0.0;
-  int num_threads = 1;
+  int num_threads = 1;             // per process
+  int num_processes = 1;           // MPI ranks
+  ExecutorStats executor;          // this session's rollouts, bytes exchanged, rank 0's waiting
   int num_starts = 1;
   std::uint64_t seed = 1;
   std::vector<std::string> variable_names, scenario_names, term_names;

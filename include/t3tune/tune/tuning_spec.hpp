@@ -22,7 +22,15 @@
 //     vary:                        # the product of these lists (first key slowest), members s0, s1, ...
 //       initial_error: [[1, 0, 1], [-1, 0.5, 0.5]]
 //       measurement_noise: [{variance: 0.0}, {variance: 0.05, seed: 3}]
-//     list:                        # explicit members, appended after the product
+//     generate:                    # sampled members, after the product (docs/tuning.md, "Generated ensembles")
+//       count: 4096                # >= 1
+//       seed: 7                    # optional, default 1; member m's draws depend on (seed, m) alone
+//       initial_error: {uniform: [[-1, 1], [-0.5, 0.5], [-1, 1]]}   # a list of ranges: a list value
+//       measurement_noise.variance: {uniform: [0, 0.1]}            # dotted path into a nested key
+//       measurement_noise.seed: {integer: [1, 1000000]}            # inclusive
+//       process_noise.variance: {normal: [0.02, 0.01], clip: [0, 0.1]}
+//       disturbance: {choice: [case_study, zero]}                  # any scenario values, equally likely
+//     list:                        # explicit members, appended last
 //       - {name: no_disturbance, disturbance: zero}
 //   aggregate: mean                # mean | quantile (robust tuning)
 //   quantile: 0.9                  # with aggregate: quantile, in [0, 1]
@@ -33,8 +41,9 @@
 //   initial_step: 0.1              # NLopt's initial step as a fraction of each variable's (log) range
 //   checkpoint_interval_seconds: 10
 //
-// A member's scenario is the config's scenario, then `base`, then its `vary` values, then its `list` entry,
-// merged key by key (nested maps such as measurement_noise merge too).
+// A member's scenario is the config's scenario, then `base`, then its `vary` values, its sampled values or its
+// `list` entry, merged key by key (nested maps such as measurement_noise merge too). Unnamed members are s0, s1,
+// ... by position.
 #pragma once
 
 #include <string>
@@ -74,6 +83,12 @@ TuningSpec ReadTuningSpec(const std::string& path, const std::string& config_ove
 // `source` names the text in messages; the spec's `config:` resolves against `base_dir`.
 TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
                            const std::string& config_override = "");
+
+// A validation spec (`t3tune validate`): the same format with `variables` optional (a tuning spec works as
+// one; its variables are checked, then dropped: validation evaluates one parameter set, no search).
+TuningSpec ReadValidationSpec(const std::string& path, const std::string& config_override = "");
+TuningSpec ParseValidationSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                               const std::string& config_override = "");
 
 // The spec resolved to plain data (variables, every member's scenario and controller, weights): what a
 // checkpoint's problem fingerprint and summary.json record.

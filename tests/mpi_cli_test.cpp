@@ -1,0 +1,182 @@
+// `t3tune tune` and `t3tune validate` under mpirun: any MPI ranks x threads layout writes the bytes of a plain
+// run (more ranks than scenarios included); a rank killed mid-run brings the job down, its checkpoint survives,
+// and --resume with another layout ends where the uninterrupted run ends. Skipped in builds without MPI.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/json_file.hpp"
+#include "t3tune/tune/tune_checkpoint.hpp"
+#include "tune_cli_support.hpp"
+
+namespace t3tune {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSpecs = std::string(T3TUNE_TEST_DATA_DIR) + "/specs";
+
+std::string FreshDir(const std::string& name) { return test::FreshDir("t3tune_mpi_cli_test", name); }
+std::string Read(const std::string& path) { return ReadFileToString(path); }
+
+#ifdef T3TUNE_MPIEXEC
+// mpirun as CI runs it: as root, more ranks than the 2 cores.
+std::vector<std::string> Mpirun(int ranks, const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {T3TUNE_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+                                   std::to_string(ranks), T3TUNE_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
+}
+#define T3TUNE_REQUIRE_MPI()
+#else
+std::vector<std::string> Mpirun(int, const std::vector<std::string>& args) { return args; }
+#define T3TUNE_REQUIRE_MPI() GTEST_SKIP() << "built without MPI (T3TUNE_WITH_MPI)"
+#endif
+
+int RunMpi(int ranks, const std::vector<std::string>& args, const std::string& log_dir) {
+  return test::Wait(test::SpawnCommand(Mpirun(ranks, args), log_dir));
+}
+
+void ExpectSameFiles(const std::string& a, const std::string& b, const std::vector<std::string>& names,
+                     const std::string& what) {
+  for (const std::string& n : names) EXPECT_EQ(Read(a + "/" + n), Read(b + "/" + n)) << what << ": " << n;
+}
+
+TEST(MpiTune, AnyRanksTimesThreadsWritesThePlainRunsBytes) {
+  T3TUNE_REQUIRE_MPI();
+  const std::vector<std::string> files = {"tuned.json", "history.csv", "summary.json"};
+  const std::vector<std::string> common = {"tune", "--spec", kSpecs + "/short.yaml", "--quiet"};
+  const std::string plain = FreshDir("tune_plain");
+  std::vector<std::string> args = common;
+  args.insert(args.end(), {"--out", plain, "--threads", "1"});
+  ASSERT_EQ(test::RunProgram(args, plain), 0) << Read(plain + "/stderr.txt");
+  // short.yaml has 4 scenarios: 5 ranks leave rank 4 without a scenario.
+  for (const auto& [ranks, threads] : std::vector<std::pair<int, int>>{{1, 1}, {1, 2}, {2, 1}, {2, 2}, {3, 1},
+                                                                       {3, 2}, {5, 1}}) {
+    const std::string dir = FreshDir("tune_np" + std::to_string(ranks) + "_t" + std::to_string(threads));
+    args = common;
+    args.insert(args.end(), {"--out", dir, "--threads", std::to_string(threads)});
+    ASSERT_EQ(RunMpi(ranks, args, dir), 0) << Read(dir + "/stderr.txt");
+    const std::string layout = std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
+    ExpectSameFiles(plain, dir, files, layout);
+    const nlohmann::json session = ReadJsonFile(dir + "/session.json");
+    EXPECT_EQ(session.at("processes"), ranks) << layout;
+    EXPECT_EQ(session.at("threads_per_process"), threads) << layout;
+    // Only rank 0 writes: one summary line on stdout, nothing on stderr.
+    EXPECT_EQ(Read(dir + "/stderr.txt"), "") << layout;
+    if (ranks > 1) {
+      // Per candidate: the command (8 B) and 3 variables (24 B) to every other rank; back, the scenarios of the
+      // other ranks (rank 0 keeps ceil(4 / ranks)), 3 + 8 terms doubles (88 B) each.
+      const int evaluations = ReadJsonFile(dir + "/summary.json").at("evaluations").get<int>();
+      const int elsewhere = 4 - (4 + ranks - 1) / ranks;
+      EXPECT_EQ(session.at("bytes_sent").get<double>(), evaluations * 32.0 * (ranks - 1)) << layout;
+      EXPECT_EQ(session.at("bytes_received").get<double>(), evaluations * 88.0 * elsewhere) << layout;
+    }
+  }
+}
+
+TEST(MpiValidate, AnyRanksTimesThreadsWritesThePlainRunsBytes) {
+  T3TUNE_REQUIRE_MPI();
+  const std::vector<std::string> files = {"scenarios.csv", "summary.json"};
+  const std::vector<std::string> common = {"validate", "--spec", kSpecs + "/generated_validation.yaml", "--params",
+                                           kSpecs + "/validation_gains.json", "--no-plot"};
+  const std::string plain = FreshDir("validate_plain");
+  std::vector<std::string> args = common;
+  args.insert(args.end(), {"--out", plain, "--threads", "1"});
+  ASSERT_EQ(test::RunProgram(args, plain), 0) << Read(plain + "/stderr.txt");
+  ASSERT_GT(ReadJsonFile(plain + "/summary.json").at("diverged").at("count").get<int>(), 0)
+      << "no scenario diverged: the layouts' agreement on the failures is not tested";
+  for (const auto& [ranks, threads] : std::vector<std::pair<int, int>>{{1, 1}, {1, 2}, {2, 1}, {2, 2}, {3, 1},
+                                                                       {3, 2}}) {
+    const std::string dir = FreshDir("validate_np" + std::to_string(ranks) + "_t" + std::to_string(threads));
+    args = common;
+    args.insert(args.end(), {"--out", dir, "--threads", std::to_string(threads)});
+    ASSERT_EQ(RunMpi(ranks, args, dir), 0) << Read(dir + "/stderr.txt");
+    ExpectSameFiles(plain, dir, files, std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads");
+  }
+}
+
+// The pid of the given rank among mpirun's children (Open MPI puts OMPI_COMM_WORLD_RANK in each one's
+// environment); -1 when not (yet) found.
+pid_t RankPid(pid_t mpirun, int rank) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    // pid (comm) state ppid ...: comm may hold spaces, so read after the last ')'.
+    std::istringstream rest(line.substr(line.rfind(')') + 1));
+    std::string state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != mpirun) continue;
+    std::ifstream env(entry.path() / "environ");
+    const std::string all((std::istreambuf_iterator<char>(env)), std::istreambuf_iterator<char>());
+    if (all.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos) {
+      return static_cast<pid_t>(std::stol(name));
+    }
+  }
+  return -1;
+}
+
+int CheckpointEvaluations(const std::string& path) {
+  const TuneCheckpoint c = ReadCheckpoint(path);
+  int n = c.has_initial ? 1 : 0;
+  for (const auto& s : c.starts) n += static_cast<int>(s.size());
+  return n;
+}
+
+TEST(MpiTune, KilledRankThenResumeWithAnotherLayoutEndsLikeUninterrupted) {
+  T3TUNE_REQUIRE_MPI();
+  const std::vector<std::string> common = {"tune", "--spec", kSpecs + "/short.yaml", "--max-evaluations", "160",
+                                           "--quiet"};
+  const std::string ref = FreshDir("kill_reference"), cut = FreshDir("kill_interrupted");
+  std::vector<std::string> args = common;
+  args.insert(args.end(), {"--out", ref, "--threads", "2"});
+  ASSERT_EQ(test::RunProgram(args, ref), 0) << Read(ref + "/stderr.txt");
+  const int total = ReadJsonFile(ref + "/summary.json").at("evaluations").get<int>();
+
+  args = common;
+  args.insert(args.end(), {"--out", cut, "--threads", "1", "--checkpoint-interval", "0"});
+  const pid_t mpirun = test::SpawnCommand(Mpirun(3, args), cut);
+  const std::string checkpoint = cut + "/checkpoint.json";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  pid_t victim = -1;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (victim < 0) victim = RankPid(mpirun, 1);
+    if (victim > 0 && fs::exists(checkpoint) && CheckpointEvaluations(checkpoint) >= 10) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(victim, 0) << "rank 1 not found";
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  const int status = test::Wait(mpirun);
+  EXPECT_NE(status, 0) << "the job went on without rank 1";
+  const std::string err = Read(cut + "/stderr.txt");
+  EXPECT_NE(err.find("signal 9"), std::string::npos) << err;  // mpirun names the rank that died and how
+  EXPECT_FALSE(fs::exists(cut + "/tuned.json"));
+  const int done = CheckpointEvaluations(checkpoint);  // it survived, whole (parsed without error)
+  EXPECT_GE(done, 10);
+  EXPECT_LT(done, total) << "the run ended before the kill";
+
+  // Another layout: 2 ranks x 2 threads.
+  args = common;
+  args.insert(args.end(), {"--out", cut, "--threads", "2", "--resume"});
+  ASSERT_EQ(RunMpi(2, args, cut), 0) << Read(cut + "/stderr.txt");
+  ExpectSameFiles(ref, cut, {"tuned.json", "history.csv", "summary.json"}, "resumed");
+  const nlohmann::json session = ReadJsonFile(cut + "/session.json");
+  EXPECT_EQ(session.at("replayed_evaluations").get<int>() + session.at("rollouts").get<int>() / 4, total);
+}
+
+}  // namespace
+}  // namespace t3tune

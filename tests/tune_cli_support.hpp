@@ -1,0 +1,61 @@
+// Starting the t3tune program (directly or under mpirun) from the command-line tests, with its output in files.
+#pragma once
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace t3tune::test {
+
+// A fresh, empty directory under the temporary directory, private to this test process.
+inline std::string FreshDir(const std::string& group, const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (group + "_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// Starts `argv[0]` with stdout and stderr sent to LOG_DIR/stdout.txt and LOG_DIR/stderr.txt.
+inline pid_t SpawnCommand(std::vector<std::string> argv_strings, const std::string& log_dir) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string out = log_dir + "/stdout.txt", err = log_dir + "/stderr.txt";
+    if (std::freopen(out.c_str(), "w", stdout) == nullptr || std::freopen(err.c_str(), "w", stderr) == nullptr) {
+      ::_exit(127);
+    }
+    ::setpgid(0, 0);  // its own process group, so a test can end exactly what it started
+    std::vector<char*> argv;
+    for (std::string& a : argv_strings) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The program itself.
+inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log_dir) {
+  std::vector<std::string> argv = {T3TUNE_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return SpawnCommand(argv, log_dir);
+}
+
+// Exit status, or 128 + the signal that ended it.
+inline int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+inline int RunProgram(const std::vector<std::string>& args, const std::string& log_dir) {
+  return Wait(Spawn(args, log_dir));
+}
+
+}  // namespace t3tune::test
