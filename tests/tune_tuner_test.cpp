@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "tune_test_problems.hpp"
@@ -141,6 +143,68 @@ TEST(Tuner, ThreadCountDoesNotChangeOneBit) {
     ExpectSameHistory(one, two);
     EXPECT_EQ(two.num_threads, 2);
     EXPECT_EQ(one.starts.size(), 3u);
+  }
+}
+
+// Like the MPI executor: one candidate at a time (so the starts run one after the other), the scenarios in
+// another order than submitted; the tuner must write the same history as with its own threads.
+class ReversedSerialExecutor : public ScenarioExecutor {
+ public:
+  int NumThreads() const override { return 2; }  // the tuner's team: 2 threads that could run starts at once
+  void Prepare(TuningProblem* problem) override {
+    problem_ = problem;
+    problem_->PrepareThreads(2);
+  }
+  bool Evaluate(const std::vector<double>& x, std::vector<ScenarioOutcome>* outcomes,
+                const std::function<bool()>& stop) override {
+    if (busy_.exchange(true)) overlapping_calls.fetch_add(1);
+    outcomes->assign(static_cast<size_t>(problem_->NumScenarios()), ScenarioOutcome{});
+    for (int s = problem_->NumScenarios(); s-- > 0;) {
+      if (stop()) {
+        busy_ = false;
+        return false;
+      }
+      (*outcomes)[static_cast<size_t>(s)] = problem_->EvaluateScenario(x, s, 0);
+    }
+    ++evaluations;
+    busy_ = false;
+    return true;
+  }
+  bool AllowsConcurrentEvaluations() const override { return false; }
+  ExecutorStats Stats() const override {
+    ExecutorStats st;
+    st.evaluations = evaluations;
+    return st;
+  }
+  std::atomic<int> overlapping_calls{0};
+  long long evaluations = 0;
+
+ private:
+  TuningProblem* problem_ = nullptr;
+  std::atomic<bool> busy_{false};
+};
+
+TEST(Tuner, AnExecutorTakingOneCandidateAtATimeGivesTheSameHistory) {
+  for (TuneAlgorithm a : {TuneAlgorithm::kCrs2, TuneAlgorithm::kBobyqa}) {
+    TuneSummary threads, serial;
+    QuadraticEnsemble p = MakeQuadratic();
+    TuneOptions o = Quiet();
+    o.algorithm = a;
+    o.num_starts = 3;
+    o.max_evaluations = 90;
+    o.num_threads = 2;
+    o.seed = 11;
+    Tune(o, &p, &threads);
+    QuadraticEnsemble q = MakeQuadratic();
+    ReversedSerialExecutor executor;
+    o.executor = &executor;
+    Tune(o, &q, &serial);
+    ExpectSameHistory(threads, serial);
+    EXPECT_EQ(executor.overlapping_calls.load(), 0) << "two starts evaluated at once";
+    EXPECT_EQ(q.workspace_violations.load(), 0);
+    EXPECT_EQ(executor.evaluations, serial.evaluations);
+    EXPECT_EQ(serial.executor.evaluations, serial.evaluations);
+    EXPECT_EQ(serial.num_threads, 2);
   }
 }
 
