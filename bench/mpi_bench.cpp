@@ -2,11 +2,13 @@
 // 1 process x 2 threads against mpirun -np 2 x 1 thread (target: rollouts/s within 10 %), with the bytes rank 0
 // exchanges per evaluation and its idle fraction (time waiting for the other rank / session time), all read
 // from the runs' session.json. Layouts alternate (1x2, 2x1, 1x2, ...) and the table keeps the fastest run of
-// each (the least disturbed on a shared machine) and shows the slowest. It also prints the per-rollout cost
-// (core-seconds) that docs/distributed.md projects cluster runs from.
+// each (the least disturbed on a shared machine) and shows the slowest, and the least CPU time per rollout (user
+// + system of all the run's processes: steadier than wall time on a loaded machine). It also prints the
+// per-rollout cost (core-seconds) and the checkpoint's size per outcome that docs/distributed.md projects from.
 //
 //   build/bench/mpi_bench                          # 3 runs per layout, 3 evaluations + the initial point each
 //   build/bench/mpi_bench --repeat 5 --evaluations 6 --scenarios 256
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,8 +33,17 @@ struct Layout {
 
 struct Measured {
   double rollouts_per_second = 0.0, bytes_per_evaluation = 0.0, idle_fraction = 0.0, seconds = 0.0;
+  double cpu_seconds_per_rollout = 0.0;  // user + system of every process of the run (setup included)
+  double checkpoint_bytes_per_outcome = 0.0;
   long long rollouts = 0;
 };
+
+double ChildrenCpuSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 int Run(std::vector<std::string> argv, const std::string& log) {
   const pid_t pid = ::fork();
@@ -62,6 +73,7 @@ Measured RunOnce(const Layout& l, const std::string& spec, int evaluations, cons
   }
   argv.insert(argv.end(), {T3TUNE_BINARY, "tune", "--spec", spec, "--out", out, "--threads",
                            std::to_string(l.threads), "--max-evaluations", std::to_string(evaluations), "--quiet"});
+  const double cpu0 = ChildrenCpuSeconds();
   if (Run(argv, work + "/log.txt") != 0) {
     std::fprintf(stderr, "mpi_bench: the run failed:\n%s\n", t3tune::ReadFileToString(work + "/log.txt").c_str());
     std::exit(1);
@@ -74,6 +86,9 @@ Measured RunOnce(const Layout& l, const std::string& spec, int evaluations, cons
   m.rollouts_per_second = static_cast<double>(m.rollouts) / m.seconds;
   m.bytes_per_evaluation = (s.at("bytes_sent").get<double>() + s.at("bytes_received").get<double>()) / evals;
   m.idle_fraction = s.at("coordinator_wait_seconds").get<double>() / m.seconds;
+  m.cpu_seconds_per_rollout = (ChildrenCpuSeconds() - cpu0) / static_cast<double>(m.rollouts);
+  m.checkpoint_bytes_per_outcome =
+      static_cast<double>(fs::file_size(out + "/checkpoint.json")) / static_cast<double>(m.rollouts);
   return m;
 }
 
@@ -117,23 +132,32 @@ int main(int argc, char** argv) {
   }
   std::printf("%d scenarios (T = 10 s), %d evaluations + the initial point per run, fastest / slowest of %d runs\n",
               scenarios, evaluations, repeat);
-  std::printf("| layout | rollouts/s (fastest) | rollouts/s (slowest) | bytes per evaluation | rank 0 idle |\n");
-  std::printf("|---|---|---|---|---|\n");
+  std::printf("| layout | rollouts/s (fastest) | rollouts/s (slowest) | CPU ms per rollout (least) | bytes per "
+              "evaluation | rank 0 idle |\n");
+  std::printf("|---|---|---|---|---|---|\n");
   std::vector<Measured> best;
   for (size_t l = 0; l < layouts.size(); ++l) {
     const auto by_rate = [](const Measured& a, const Measured& b) { return a.rollouts_per_second < b.rollouts_per_second; };
     const Measured fast = *std::max_element(runs[l].begin(), runs[l].end(), by_rate);
     const Measured slow = *std::min_element(runs[l].begin(), runs[l].end(), by_rate);
     best.push_back(fast);
-    std::printf("| %d rank(s) x %d thread(s) | %.1f | %.1f | %.0f | %.1f %% |\n", layouts[l].ranks,
-                layouts[l].threads, fast.rollouts_per_second, slow.rollouts_per_second, fast.bytes_per_evaluation,
-                100.0 * fast.idle_fraction);
+    double least_cpu = 1e300;
+    for (const Measured& m : runs[l]) least_cpu = std::min(least_cpu, m.cpu_seconds_per_rollout);
+    std::printf("| %d rank(s) x %d thread(s) | %.1f | %.1f | %.2f | %.0f | %.1f %% |\n", layouts[l].ranks,
+                layouts[l].threads, fast.rollouts_per_second, slow.rollouts_per_second, 1e3 * least_cpu,
+                fast.bytes_per_evaluation, 100.0 * fast.idle_fraction);
   }
   const double ratio = best[1].rollouts_per_second / best[0].rollouts_per_second;
   std::printf("2 ranks x 1 thread / 1 rank x 2 threads: %.3f (target: within 10 %%: %s)\n", ratio,
               std::abs(ratio - 1.0) <= 0.10 ? "met" : "NOT met");
-  std::printf("per rollout: %.2f ms of one core (2 cores / the fastest 1 x 2 rate)\n",
-              1e3 * 2.0 / best[0].rollouts_per_second);
+  double cpu = 1e300;
+  for (const auto& l : runs) {
+    for (const Measured& m : l) cpu = std::min(cpu, m.cpu_seconds_per_rollout);
+  }
+  std::printf("per rollout: %.2f ms of one core by the wall clock (2 cores / the fastest 1 x 2 rate), %.2f ms of "
+              "CPU time (user + system of the run's processes, setup included; least of all runs)\n",
+              1e3 * 2.0 / best[0].rollouts_per_second, 1e3 * cpu);
+  std::printf("checkpoint.json: %.0f bytes per scenario outcome\n", best[0].checkpoint_bytes_per_outcome);
   fs::remove_all(work);
   return 0;
 }
