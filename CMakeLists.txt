@@ -16,8 +16,10 @@ endif()
 option(T3TUNE_WITH_OPENMP "Parallel rollouts with OpenMP" ON)
 # Scenario ensembles spread over MPI ranks (docs/distributed.md); on when an MPI library (Debian's Open MPI) is
 # found. Without it everything builds and runs on one process as before.
-find_package(MPI COMPONENTS C QUIET)
-option(T3TUNE_WITH_MPI "Rollouts spread over MPI ranks under mpirun" ${MPI_C_FOUND})
+# The C API through the CXX component (no C language needed here or in consumers), without the C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(T3TUNE_WITH_MPI "Rollouts spread over MPI ranks under mpirun" ${MPI_CXX_FOUND})
 option(T3TUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(T3TUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
@@ -32,7 +34,7 @@ if(T3TUNE_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 if(T3TUNE_WITH_MPI)
-  find_package(MPI REQUIRED COMPONENTS C)
+  find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
 set(T3TUNE_WARNINGS -Wall -Wextra)
@@ -58,11 +60,11 @@ if(T3TUNE_WITH_OPENMP)
 endif()
 if(T3TUNE_WITH_MPI)
   # Only the executor sources see MPI (its headers, T3TUNE_WITH_MPI); the public headers do not depend on it.
-  target_link_libraries(t3tune PRIVATE $<LINK_ONLY:MPI::MPI_C>)
+  target_link_libraries(t3tune PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
   set_source_files_properties(src/tune/mpi_executor.cpp src/tune/scenario_executor.cpp PROPERTIES
-    INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}"
+    INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}"
     COMPILE_DEFINITIONS "T3TUNE_WITH_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")  # the C API only
-  set(T3TUNE_FIND_MPI "find_dependency(MPI COMPONENTS C)")
+  set(T3TUNE_FIND_MPI "set(MPI_CXX_SKIP_MPICXX ON)\nfind_dependency(MPI COMPONENTS CXX)")
 endif()
 
 # The program's workflows (main job, Table 2 experiment, plots): part of the program, not of the library.
