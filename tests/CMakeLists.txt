@@ -8,7 +8,7 @@ target_compile_definitions(t3tune_tests PRIVATE
   T3TUNE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   T3TUNE_BINARY="$<TARGET_FILE:t3tune_app>")
 add_dependencies(t3tune_tests t3tune_app)
-if(T3TUNE_WITH_MPI)
+if(T3TUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
   # The MPI tests (mpi_*_test.cpp) start the program under this mpirun; without it they are skipped.
   target_compile_definitions(t3tune_tests PRIVATE T3TUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
