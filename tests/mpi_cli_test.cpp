@@ -106,6 +106,24 @@ TEST(MpiValidate, AnyRanksTimesThreadsWritesThePlainRunsBytes) {
   }
 }
 
+TEST(MpiValidate, MoreRanksThanScenariosWritesThePlainRunsBytes) {
+  T3TUNE_REQUIRE_MPI();
+  const std::string plain = FreshDir("validate_two_plain"), wide = FreshDir("validate_two_np3");
+  const std::string spec = plain + "/two.yaml";
+  WriteFileAtomic(spec, "scenarios:\n  base: {t_final: 0.5}\n  generate:\n    count: 2\n"
+                        "    initial_error: {uniform: [[-1, 1], [-1, 1], [-1, 1]]}\n");
+  const std::vector<std::string> common = {"validate", "--spec", spec, "--params", kSpecs + "/validation_gains.json",
+                                           "--no-plot", "--threads", "1"};
+  std::vector<std::string> args = common;
+  args.insert(args.end(), {"--out", plain + "/out"});
+  ASSERT_EQ(test::RunProgram(args, plain), 0) << Read(plain + "/stderr.txt");
+  args = common;
+  args.insert(args.end(), {"--out", wide + "/out"});
+  ASSERT_EQ(RunMpi(3, args, wide), 0) << Read(wide + "/stderr.txt");  // rank 2 has no scenario
+  ExpectSameFiles(plain + "/out", wide + "/out", {"scenarios.csv", "summary.json"}, "3 ranks, 2 scenarios");
+  EXPECT_EQ(ReadJsonFile(wide + "/out/session.json").at("processes"), 3);
+}
+
 // The pid of the given rank among mpirun's children (Open MPI puts OMPI_COMM_WORLD_RANK in each one's
 // environment); -1 when not (yet) found.
 pid_t RankPid(pid_t mpirun, int rank) {
