@@ -80,6 +80,7 @@ void RunValidate(const ValidateCliOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const ExecutorStats stats = executor->Stats();
   const int processes = executor->NumProcesses(), threads_used = executor->NumThreads();
+  const std::string layout = executor->Layout();
   executor.reset();  // the other ranks are done
 
   const ValidationResult result = MakeValidationResult(problem, std::move(outcomes), spec.options.divergence_penalty);
@@ -102,8 +103,7 @@ void RunValidate(const ValidateCliOptions& o) {
   const nlohmann::json& d = summary.at("diverged");
   const nlohmann::json& rmse = summary.at("tracking_rmse");
   std::printf("t3tune validate: %zu scenarios on %s in %.2f s: diverged %lld (%.4g %%, 95 %% interval %.4g-%.4g %%)",
-              result.outcomes.size(), (std::to_string(processes) + " process(es) x " + std::to_string(threads_used) +
-                                        " thread(s)").c_str(),
+              result.outcomes.size(), layout.c_str(),
               seconds, result.num_diverged, 100.0 * d.at("rate").get<double>(),
               100.0 * d.at("interval").at("lower").get<double>(), 100.0 * d.at("interval").at("upper").get<double>());
   if (rmse.contains("median")) {
