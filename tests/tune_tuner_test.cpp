@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
@@ -209,6 +211,33 @@ TEST(Tuner, WallTimeBudgetStopsTheRun) {
   EXPECT_GE(s.wall_seconds, 0.3);
   EXPECT_LT(s.evaluations, 100);
   EXPECT_GT(s.evaluations, 1);
+}
+
+// The progress hook (what the Python module's callback is fed): one event per recorded evaluation, counted
+// 1, 2, ... in recording order, with the cost just recorded and the running minimum, ending at the summary's.
+TEST(Tuner, ProgressHookSeesEveryEvaluationWithTheRunningBest) {
+  for (int threads : {1, 2}) {
+    QuadraticEnsemble p = MakeQuadratic();
+    TuneOptions o = Quiet();
+    o.num_starts = 2;
+    o.max_evaluations = 40;
+    o.num_threads = threads;
+    std::vector<TuneProgress> events;  // appended under the tuner's lock
+    o.on_progress = [&events](const TuneProgress& e) { events.push_back(e); };
+    TuneSummary s;
+    Tune(o, &p, &s);
+    ASSERT_EQ(events.size(), s.history.size());
+    double best = events[0].cost;
+    for (size_t k = 0; k < events.size(); ++k) {
+      EXPECT_EQ(events[k].evaluations, static_cast<int>(k) + 1);
+      EXPECT_EQ(events[k].budget, 41);
+      best = std::min(best, events[k].cost);
+      EXPECT_EQ(events[k].best_cost, best) << "event " << k;
+      EXPECT_GE(events[k].elapsed_seconds, k > 0 ? events[k - 1].elapsed_seconds : 0.0);
+    }
+    EXPECT_EQ(events[0].cost, s.initial_cost());  // evaluation 0 is recorded first
+    EXPECT_EQ(events.back().best_cost, s.best_cost());
+  }
 }
 
 TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {

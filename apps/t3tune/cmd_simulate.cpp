@@ -4,12 +4,12 @@
 #include <string>
 
 #include "commands.hpp"
-#include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/rollout.hpp"
+#include "workflows/simulate_job.hpp"
 
 namespace t3tune::app {
 namespace {
@@ -26,46 +26,14 @@ void RunSimulate(const SimulateOptions& o) {
   }
   SimConfig config = o.config_path.empty() ? DefaultSimConfig(preset)
                                            : ReadSimConfig(o.config_path, has_preset ? &preset : nullptr);
-  if (!o.params_path.empty()) {
-    // A full parameter file (t3tune-params/1, or tune's tuned.json with its whole controller) replaces the
-    // controller; a plain {"gains": {...}} object only sets those gains.
-    const nlohmann::json j = ReadJsonFile(o.params_path);
-    const bool tuned = j.is_object() && j.value("format", "") == kTunedFileFormat;
-    if (IsParameterFile(j) || tuned) {
-      config.controller = (tuned ? ParameterFileFromTunedJson(j, o.params_path)
-                                 : ParameterFileFromJson(j, o.params_path)).controller;
-      if (config.controller.ts != config.scenario.ts) {
-        throw InputError(o.params_path + ": controller.ts = " + std::to_string(config.controller.ts) +
-                         " differs from the scenario's ts = " + std::to_string(config.scenario.ts));
-      }
-    } else {
-      ApplyGainsJson(j, o.params_path, &config.controller.gains);
-    }
-  }
+  if (!o.params_path.empty()) ApplySimulateParams(o.params_path, &config);
 
-  RolloutWorkspace ws(config.controller);
   Trajectory trajectory;
-  const RolloutResult r = Simulate(config.controller, config.scenario, &ws, &trajectory);
+  const SimulateJob job = RunSimulateJob(config, &trajectory);
+  const RolloutResult& r = job.result;
   const RolloutMetrics& m = r.metrics;
-  nlohmann::json summary = {{"tracking_rmse", m.tracking_rmse},
-                            {"estimation_rmse", m.estimation_rmse},
-                            {"energy", m.energy},
-                            {"peak_u", m.peak_u},
-                            {"saturated_fraction", m.saturated_fraction},
-                            {"total_variation", m.total_variation},
-                            {"final_error", m.final_error},
-                            {"diverged", r.diverged()},
-                            {"status", RolloutStatusToString(r.status)},
-                            {"reason", r.reason},
-                            {"diverged_time", r.diverged_time},
-                            {"samples", m.samples},
-                            {"rhs_evaluations", r.rhs_evaluations},
-                            {"preset", ControllerPresetToString(config.controller.preset)},
-                            {"integrator", IntegratorToString(config.scenario.integrator)},
-                            {"scenario", ScenarioToJson(config.scenario)},
-                            {"controller", ControllerConfigToJson(config.controller)}};
   WriteCsvAtomic(o.out_dir + "/trajectory.csv", TrajectoryToCsv(trajectory));
-  WriteJsonFileAtomic(o.out_dir + "/summary.json", summary);
+  WriteJsonFileAtomic(o.out_dir + "/summary.json", job.summary);
   std::printf("t3tune simulate: preset %s, %s, T = %g s: %s%s%s\n", ControllerPresetToString(config.controller.preset),
               IntegratorToString(config.scenario.integrator), config.scenario.t_final, RolloutStatusToString(r.status),
               r.diverged() ? " - " : "", r.reason.c_str());

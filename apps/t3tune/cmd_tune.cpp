@@ -4,10 +4,8 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -15,6 +13,7 @@
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
+#include "workflows/tune_job.hpp"
 
 namespace t3tune::app {
 namespace {
@@ -22,11 +21,9 @@ namespace {
 constexpr int kExitInterrupted = 130;  // the shell's convention for "ended by SIGINT"
 
 struct TuneCliOptions {
-  std::string config_path, spec_path, out_dir, algorithm;
-  int threads = 0, max_evaluations = 0, starts = 0;
-  long long seed = -1;
-  double max_time = -1.0, checkpoint_interval = -1.0;
-  bool resume = false, quiet = false;
+  std::string config_path, spec_path;
+  TuneOverrides overrides;
+  bool quiet = false;
 };
 
 // Lock-free, so setting it from the signal handler is safe.
@@ -37,33 +34,13 @@ extern "C" void OnSigint(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
 }
 
-std::string DefaultSpecPath() {
-  const std::string local = "tuning/paper.yaml";
-  if (std::filesystem::exists(local)) return local;
-  return std::string(T3TUNE_SOURCE_DIR) + "/" + local;
-}
-
 void RunTune(const TuneCliOptions& o) {
-  const std::string spec_path = o.spec_path.empty() ? DefaultSpecPath() : o.spec_path;
+  const std::string spec_path = o.spec_path.empty() ? DefaultTuneSpecPath() : o.spec_path;
   const TuningSpec spec = ReadTuningSpec(spec_path, o.config_path);
-  TuneOptions options = spec.options;
-  if (!o.algorithm.empty() && !StringToTuneAlgorithm(o.algorithm, &options.algorithm)) {
-    throw InputError("--algorithm: unknown algorithm '" + o.algorithm + "' (expected one of " +
-                     TuneAlgorithmNames() + ")");
-  }
-  const unsigned hw = std::thread::hardware_concurrency();
-  options.num_threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
-  if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
-  if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
-  if (o.starts > 0) options.num_starts = o.starts;
-  if (o.max_time >= 0.0) options.max_wall_seconds = o.max_time;
-  if (o.checkpoint_interval >= 0.0) options.checkpoint_interval_seconds = o.checkpoint_interval;
-  options.checkpoint_path = o.out_dir + "/checkpoint.json";
-  options.resume = o.resume;
-  options.show_progress = !o.quiet;
+  TuneOverrides overrides = o.overrides;
+  overrides.show_progress = !o.quiet;
+  TuneOptions options = TuneOptionsFor(spec, overrides, spec_path);
   options.stop_flag = &g_stop;
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError(spec_path + " (with the command-line overrides): " + why);
 
   RolloutProblem problem(spec);
   TuneSummary summary;
@@ -81,10 +58,11 @@ void RunTune(const TuneCliOptions& o) {
     std::fprintf(stderr, "t3tune tune: interrupted before the first evaluation finished; nothing written\n");
     std::exit(kExitInterrupted);
   }
-  WriteTuneOutputs(o.out_dir, spec, summary);
+  const std::string& out_dir = o.overrides.out_dir;
+  WriteTuneOutputs(out_dir, spec, summary);
   std::printf("t3tune tune: %s", summary.FullReport().c_str());
-  std::printf("  wrote %s/tuned.json, %s/history.csv, %s/summary.json\n", o.out_dir.c_str(), o.out_dir.c_str(),
-              o.out_dir.c_str());
+  std::printf("  wrote %s/tuned.json, %s/history.csv, %s/summary.json\n", out_dir.c_str(), out_dir.c_str(),
+              out_dir.c_str());
   if (summary.termination == TuneTermination::kInterrupted) {
     std::fflush(stdout);
     std::fprintf(stderr, "t3tune tune: interrupted; the best so far is written. Continue with --resume.\n");
@@ -111,19 +89,22 @@ void AddTuneCommand(CLI::App& app) {
       "where the uninterrupted run would. Algorithms: " + TuneAlgorithmNames() + ".");
   cmd->add_option("--config", opts->config_path, "Base simulation config (YAML); overrides the spec's config:");
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
-  cmd->add_option("--out", opts->out_dir, "Output directory")->required();
-  cmd->add_option("--threads", opts->threads, "Threads for the rollouts (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", opts->seed, "Seed of the start design and the stochastic algorithms")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-evaluations", opts->max_evaluations, "Evaluation budget (overrides the spec)")
+  cmd->add_option("--out", opts->overrides.out_dir, "Output directory")->required();
+  cmd->add_option("--threads", opts->overrides.threads, "Threads for the rollouts (default: all cores)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-time", opts->max_time, "Wall-time budget in seconds, 0 = none (overrides the spec)")
+  cmd->add_option("--seed", opts->overrides.seed, "Seed of the start design and the stochastic algorithms")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--algorithm", opts->algorithm, "NLopt algorithm (overrides the spec)");
-  cmd->add_option("--starts", opts->starts, "Number of starts (overrides the spec)")->check(CLI::PositiveNumber);
-  cmd->add_option("--checkpoint-interval", opts->checkpoint_interval, "Seconds between checkpoints, 0 = every evaluation")
+  cmd->add_option("--max-evaluations", opts->overrides.max_evaluations, "Evaluation budget (overrides the spec)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-time", opts->overrides.max_time, "Wall-time budget in seconds, 0 = none (overrides the spec)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--resume", opts->resume, "Continue from DIR/checkpoint.json");
+  cmd->add_option("--algorithm", opts->overrides.algorithm, "NLopt algorithm (overrides the spec)");
+  cmd->add_option("--starts", opts->overrides.starts, "Number of starts (overrides the spec)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-interval", opts->overrides.checkpoint_interval,
+                  "Seconds between checkpoints, 0 = every evaluation")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--resume", opts->overrides.resume, "Continue from DIR/checkpoint.json");
   cmd->add_flag("--quiet", opts->quiet, "No progress line on stderr");
   cmd->callback([opts] { RunTune(*opts); });
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -80,10 +81,18 @@ void IdentLog::CheckInputNames(const std::vector<std::string>& names) const {
 IdentLog ParseIdentLog(const std::string& text, const std::string& source, const IdentLogOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError(source + ": " + why);
+  // cells: numbers, finite, equal counts; header: unique names
+  return IdentLogFromTable(ParseCsv(text, source), source, FindHeaderLine(text), options);
+}
+
+IdentLog IdentLogFromTable(CsvTable table, const std::string& source, long header_line,
+                           const IdentLogOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(source + ": " + why);
   IdentLog log;
   log.source = source;
-  log.table = ParseCsv(text, source);  // cells: numbers, finite, equal counts; header: unique names
-  log.header_line = FindHeaderLine(text);
+  log.table = std::move(table);
+  log.header_line = header_line;
   for (const char* name : kRequiredLogColumns) log.Column(name);
 
   const size_t n = log.NumRows();

@@ -274,6 +274,7 @@ double TuneRun::Evaluate(StartState* st, const double* u) {
 void TuneRun::Record(StartState* st, EvaluationRecord rec) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (rec.cost < best_seen_) best_seen_ = rec.cost;
+  const double cost = rec.cost;
   if (st != nullptr) {
     st->records.push_back(std::move(rec));
   } else {
@@ -281,6 +282,9 @@ void TuneRun::Record(StartState* st, EvaluationRecord rec) {
     has_initial_ = true;
   }
   meter_->Update(evaluations_, simulated_, best_seen_, Elapsed(), SessionElapsed(), false);
+  if (options_.on_progress) {
+    options_.on_progress({evaluations_, options_.max_evaluations + 1, cost, best_seen_, Elapsed()});
+  }
   if (!options_.checkpoint_path.empty() &&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
           options_.checkpoint_interval_seconds) {

@@ -57,5 +57,9 @@ constexpr const char* kTruthColumn = "F_true";
 IdentLog ReadIdentLog(const std::string& path, const IdentLogOptions& options = IdentLogOptions());
 IdentLog ParseIdentLog(const std::string& text, const std::string& source,
                        const IdentLogOptions& options = IdentLogOptions());
+// The same checks on a table built in memory (e.g. from arrays): its cells must already be finite, with
+// table.line_of_row naming each row in messages and `header_line` the line of the column names.
+IdentLog IdentLogFromTable(CsvTable table, const std::string& source, long header_line,
+                           const IdentLogOptions& options = IdentLogOptions());
 
 }  // namespace t3tune

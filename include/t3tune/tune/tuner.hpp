@@ -32,6 +32,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,15 @@
 #include "t3tune/tune/tuning_problem.hpp"
 
 namespace t3tune {
+
+// What TuneOptions::on_progress receives after each recorded evaluation.
+struct TuneProgress {
+  int evaluations = 0;           // recorded so far, the initial one and replayed ones included
+  int budget = 0;                // max_evaluations + 1 (the initial evaluation)
+  double cost = 0.0;             // of the evaluation just recorded
+  double best_cost = 0.0;        // the lowest so far
+  double elapsed_seconds = 0.0;  // including previous sessions of a resumed run
+};
 
 struct TuneOptions {
   TuneAlgorithm algorithm = TuneAlgorithm::kBobyqa;
@@ -62,6 +72,9 @@ struct TuneOptions {
 
   bool show_progress = true;       // on stderr, only when it is a terminal
   const std::atomic<bool>* stop_flag = nullptr;  // polled before each candidate and scenario
+  // Called after each recorded evaluation, under the tuner's lock, on whichever thread recorded it: keep it
+  // short and never throw (a front end queues the event, e.g. for a Python callback on its own thread).
+  std::function<void(const TuneProgress&)> on_progress;
 
   // On failure writes e.g. "TuneOptions::max_evaluations = 0; must be > 0" to *why.
   bool IsValid(std::string* why) const;

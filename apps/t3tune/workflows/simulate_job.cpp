@@ -1,0 +1,53 @@
+#include "workflows/simulate_job.hpp"
+
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_file.hpp"
+#include "t3tune/deploy/parameter_file.hpp"
+
+namespace t3tune {
+
+void ApplySimulateParams(const std::string& params_path, SimConfig* config) {
+  ApplySimulateParamsJson(ReadJsonFile(params_path), params_path, config);
+}
+
+void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& params_path, SimConfig* config) {
+  const bool tuned = j.is_object() && j.value("format", "") == kTunedFileFormat;
+  if (IsParameterFile(j) || tuned) {
+    config->controller = (tuned ? ParameterFileFromTunedJson(j, params_path)
+                                : ParameterFileFromJson(j, params_path)).controller;
+    if (config->controller.ts != config->scenario.ts) {
+      throw InputError(params_path + ": controller.ts = " + std::to_string(config->controller.ts) +
+                       " differs from the scenario's ts = " + std::to_string(config->scenario.ts));
+    }
+  } else {
+    ApplyGainsJson(j, params_path, &config->controller.gains);
+  }
+}
+
+SimulateJob RunSimulateJob(const SimConfig& config, Trajectory* trajectory) {
+  RolloutWorkspace ws(config.controller);
+  SimulateJob job;
+  job.result = Simulate(config.controller, config.scenario, &ws, trajectory);
+  const RolloutResult& r = job.result;
+  const RolloutMetrics& m = r.metrics;
+  job.summary = {{"tracking_rmse", m.tracking_rmse},
+                 {"estimation_rmse", m.estimation_rmse},
+                 {"energy", m.energy},
+                 {"peak_u", m.peak_u},
+                 {"saturated_fraction", m.saturated_fraction},
+                 {"total_variation", m.total_variation},
+                 {"final_error", m.final_error},
+                 {"diverged", r.diverged()},
+                 {"status", RolloutStatusToString(r.status)},
+                 {"reason", r.reason},
+                 {"diverged_time", r.diverged_time},
+                 {"samples", m.samples},
+                 {"rhs_evaluations", r.rhs_evaluations},
+                 {"preset", ControllerPresetToString(config.controller.preset)},
+                 {"integrator", IntegratorToString(config.scenario.integrator)},
+                 {"scenario", ScenarioToJson(config.scenario)},
+                 {"controller", ControllerConfigToJson(config.controller)}};
+  return job;
+}
+
+}  // namespace t3tune
