@@ -1,0 +1,78 @@
+# identify: from a file, a dict of columns or an array, against `t3tune identify`.
+import json
+
+import numpy as np
+import pytest
+import t3tune
+
+from conftest import DATA_DIR, DATASETS_DIR, cli_error_line, read_csv_columns
+
+LOG = DATASETS_DIR / "case_study_var0.1.csv"
+# A few iterations of the documented case-study settings (one thread: Ceres' result is then deterministic).
+CLI_OPTIONS = ["--type", "t2", "--inputs", "z1,z2,z3,t", "--mfs", "2,3,2,4", "--interaction", "1e-2",
+               "--shape-prior", "1e-2", "--upper-width", "1.0", "--lower-width", "0.6", "--max-iterations", "3",
+               "--threads", "1"]
+PY_OPTIONS = dict(type="t2", inputs=["z1", "z2", "z3", "t"], mfs=[2, 3, 2, 4], interaction=1e-2, shape_prior=1e-2,
+                  upper_width=1.0, lower_width=0.6, max_iterations=3, threads=1)
+
+
+@pytest.fixture
+def cli_model(cli, tmp_path):
+    cli("identify", "--data", LOG, "--out", "cli.json", *CLI_OPTIONS)
+    return tmp_path / "cli.json"
+
+
+def test_identify_from_file_writes_the_cli_bytes(cli_model, tmp_path):
+    model, report = t3tune.identify(LOG, out=tmp_path / "py.json", **PY_OPTIONS)
+    assert (tmp_path / "py.json").read_bytes() == cli_model.read_bytes()
+    cli_report = json.loads((tmp_path / "cli.json.report.json").read_text())
+    py_report = json.loads((tmp_path / "py.json.report.json").read_text())
+    for key in ["rmse", "initial_guess_rmse", "samples", "num_parameters", "options"]:
+        assert py_report[key] == cli_report[key] == report[key]
+    assert model.type == "t2" and model.input_names == ["z1", "z2", "z3", "t"]
+    assert model.num_rules == 2 * 3 * 2 * 4
+
+
+def test_identify_from_columns_and_array_equals_file(cli_model):
+    expected = t3tune.Model.load(cli_model).to_dict()
+    columns = read_csv_columns(LOG)
+    model, _ = t3tune.identify(columns, **PY_OPTIONS)
+    assert model.to_dict() == expected
+    names = list(columns)
+    array = np.column_stack([columns[n] for n in names])
+    model2, report = t3tune.identify(array, names, **PY_OPTIONS)
+    assert model2.to_dict() == expected
+    assert report["model"] == ""
+
+
+def test_bad_data_raise_input_error():
+    columns = read_csv_columns(DATA_DIR / "logs" / "valid_small.csv")
+    bad = dict(columns)
+    bad["z2"] = bad["z2"].copy()
+    bad["z2"][4] = np.nan
+    with pytest.raises(t3tune.InputError, match=r"^data: column 'z2': row 5 is nan \(finite numbers only\)$"):
+        t3tune.identify(bad)
+    short = {k: v for k, v in columns.items() if k != "u2"}
+    with pytest.raises(t3tune.InputError, match=r"^data:0: missing column 'u2' \(have: t, z1, z2, z3, u1\)$"):
+        t3tune.identify(short)
+    ragged = dict(columns, u2=columns["u2"][:-1])
+    with pytest.raises(t3tune.InputError, match="column 'u2' has 23 rows; column 't' has 24"):
+        t3tune.identify(ragged)
+    backwards = dict(columns, t=columns["t"][::-1].copy())
+    with pytest.raises(t3tune.InputError, match=r"^data:2: column 't': time .* is not greater than"):
+        t3tune.identify(backwards)
+    with pytest.raises(t3tune.InputError, match="expected dtype float64, got int64"):
+        t3tune.identify(dict(columns, t=np.arange(24)))
+    with pytest.raises(t3tune.InputError, match="needs columns="):
+        t3tune.identify(np.zeros((24, 6)))
+
+
+def test_bad_options_have_the_cli_message(cli):
+    p = cli("identify", "--data", LOG, "--out", "m.json", "--type", "t4", expect=2)
+    with pytest.raises(t3tune.InputError) as e:
+        t3tune.identify(LOG, type="t4")
+    assert str(e.value) == cli_error_line(p)
+    p = cli("identify", "--data", DATA_DIR / "logs" / "time_repeated.csv", "--out", "m.json", expect=2)
+    with pytest.raises(t3tune.InputError) as e:
+        t3tune.identify(DATA_DIR / "logs" / "time_repeated.csv")
+    assert str(e.value) == cli_error_line(p)
