@@ -254,47 +254,51 @@ py::dict Tune(py::object spec_arg, py::object config, py::object out_dir, int th
   // line); any other exception from the callback stops it too and is re-raised afterwards.
   bool interrupted = false;
   std::optional<py::error_already_set> callback_error;
-  for (bool finished = false; !finished;) {
-    std::deque<TuneProgress> events;
-    {
-      py::gil_scoped_release release;
-      std::unique_lock<std::mutex> lock(queue.mutex);
-      queue.ready.wait_for(lock, std::chrono::milliseconds(50), [&] { return queue.done || !queue.events.empty(); });
-      events.swap(queue.events);
-      finished = queue.done;
+  auto stop_for = [&](py::error_already_set&& e) {
+    if (e.matches(PyExc_KeyboardInterrupt)) {
+      interrupted = true;
+    } else {
+      callback_error.emplace(std::move(e));
     }
-    for (const TuneProgress& p : events) {
-      if (progress.is_none() || interrupted || callback_error) break;
-      try {
-        progress(ProgressDict(p));
-      } catch (py::error_already_set& e) {
-        if (e.matches(PyExc_KeyboardInterrupt)) {
-          interrupted = true;
-        } else {
-          callback_error.emplace(std::move(e));
-        }
-        stop = true;
-      }
-    }
-    if (!interrupted && !callback_error && PyErr_CheckSignals() != 0) {
-      py::error_already_set e;
-      if (e.matches(PyExc_KeyboardInterrupt)) {
-        interrupted = true;
-      } else {
-        callback_error.emplace(std::move(e));
-      }
-      stop = true;
-    }
-  }
-  {
+    stop = true;
+  };
+  auto join = [&] {
     py::gil_scoped_release release;
     worker.join();
+  };
+  try {
+    for (bool finished = false; !finished;) {
+      std::deque<TuneProgress> events;
+      {
+        py::gil_scoped_release release;
+        std::unique_lock<std::mutex> lock(queue.mutex);
+        queue.ready.wait_for(lock, std::chrono::milliseconds(50),
+                             [&] { return queue.done || !queue.events.empty(); });
+        events.swap(queue.events);
+        finished = queue.done;
+      }
+      for (const TuneProgress& p : events) {
+        if (progress.is_none() || interrupted || callback_error) break;
+        try {
+          progress(ProgressDict(p));
+        } catch (py::error_already_set& e) {
+          stop_for(std::move(e));
+        }
+      }
+      if (!interrupted && !callback_error && PyErr_CheckSignals() != 0) stop_for(py::error_already_set());
+    }
+  } catch (...) {  // never leave with the worker running (std::thread would terminate the process)
+    stop = true;
+    join();
+    throw;
   }
+  join();
   if (error) std::rethrow_exception(error);
   if (callback_error) throw std::move(*callback_error);
   if (summary.history.empty()) {
     // As the command line: nothing to keep or write.
-    PyErr_SetString(PyExc_KeyboardInterrupt, "tune: interrupted before the first evaluation finished; nothing written");
+    PyErr_SetString(PyExc_KeyboardInterrupt,
+                    "tune: interrupted before the first evaluation finished; nothing written");
     throw py::error_already_set();
   }
   if (!ov.out_dir.empty()) WriteTuneOutputs(ov.out_dir, spec, summary);
