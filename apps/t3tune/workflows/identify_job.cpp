@@ -1,0 +1,57 @@
+#include "workflows/identify_job.hpp"
+
+#include "t3tune/core/csv_table.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/io/unicycle_log.hpp"
+
+namespace t3tune {
+
+IdentifyOptions IdentifyChoices::Resolve() const {
+  IdentifyOptions o = identify;
+  if (!StringToFlsType(type, &o.type)) throw InputError("--type: expected t1, t2 or t3, got '" + type + "'");
+  if (frame != "unicycle" && !StringToIdentFrame(frame, &o.frame)) {
+    throw InputError("--frame: expected plant, error or unicycle, got '" + frame + "'");
+  }
+  if (ChartByName(chart) == nullptr) throw InputError("--chart: expected x or heading, got '" + chart + "'");
+  if (!wheels.empty() && wheels.size() != 2) throw InputError("--wheels: expected RADIUS,TRACK (two numbers in m)");
+  if (!StringToIdentMethod(method, &o.method)) {
+    throw InputError("--method: expected equation or output, got '" + method + "'");
+  }
+  if (!StringToRobustLoss(loss, &o.loss)) {
+    throw InputError("--loss: expected none, huber, cauchy or soft_l1, got '" + loss + "'");
+  }
+  if (!StringToIdentDerivatives(derivatives, &o.derivatives)) {
+    throw InputError("--derivatives: expected analytic, automatic or numeric, got '" + derivatives + "'");
+  }
+  o.inputs = inputs;
+  o.mfs = mfs;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("identify: " + why);
+  return o;
+}
+
+IdentLog IdentifyChoices::ReadLog(const std::string& path) const {
+  if (frame != "unicycle") return ReadIdentLog(path);
+  UnicycleLogOptions robot;
+  robot.chart = ChartByName(chart);
+  if (robot.chart == nullptr) throw InputError("--chart: expected x or heading, got '" + chart + "'");
+  if (!wheels.empty()) {
+    if (wheels.size() != 2) throw InputError("--wheels: expected RADIUS,TRACK (two numbers in m)");
+    robot.wheel_speeds = true;
+    robot.wheel_radius = wheels[0];
+    robot.track_width = wheels[1];
+  }
+  return ParseIdentLog(FormatCsv(UnicycleLogToChained(ReadCsv(path), path, robot)), path);
+}
+
+nlohmann::json IdentifyChoices::Report(const IdentifySummary& summary, const std::string& model_path) const {
+  nlohmann::json report = summary.ToJson();
+  report["model"] = model_path;
+  report["options"] = {{"type", type}, {"method", method}, {"frame", frame}, {"loss", loss},
+                       {"derivatives", derivatives},
+                       {"loss_scale", identify.loss_scale}, {"threads", identify.num_threads},
+                       {"max_iterations", identify.max_iterations}};
+  return report;
+}
+
+}  // namespace t3tune
