@@ -3,6 +3,8 @@
 // scenario like listed members; malformed distributions and a count of 0 are one-line errors naming the key.
 #include <gtest/gtest.h>
 
+#include "t3tune/dynamics/builtin_plant.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -14,6 +16,13 @@
 
 namespace t3tune {
 namespace {
+
+// The disturbance of a scenario on a built-in plant.
+Disturbance DisturbanceOf(const Scenario& s) {
+  const auto* plant = dynamic_cast<const BuiltinPlant*>(s.plant.get());
+  EXPECT_NE(plant, nullptr);
+  return plant != nullptr ? plant->plant().disturbance : Disturbance::kCaseStudy;
+}
 
 TuningSpec Parse(const std::string& text) { return ParseTuningSpec(text, "spec.yaml", ""); }
 
@@ -92,7 +101,7 @@ TEST(GeneratedEnsemble, MembersAreTheDocumentedDrawsBitForBit) {
     const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925286766559 * u2);
     EXPECT_EQ(sc.process_noise_variance, std::min(std::max(0.02 + 0.01 * z, 0.0), 0.1)) << m;
     EXPECT_EQ(sc.measurement_seed, 1 + r.Next() % 6) << m;
-    EXPECT_EQ(sc.disturbance, r.Next() % 2 == 0 ? Disturbance::kCaseStudy : Disturbance::kZero) << m;
+    EXPECT_EQ(DisturbanceOf(sc), r.Next() % 2 == 0 ? Disturbance::kCaseStudy : Disturbance::kZero) << m;
   }
 }
 
@@ -117,7 +126,7 @@ TEST(GeneratedEnsemble, SamplesHaveTheirRangesAndMoments) {
     sum2 += sc.initial_error[0] * sc.initial_error[0];
     noise_sum += sc.process_noise_variance;
     seeds.insert(sc.measurement_seed);
-    zero_disturbance += sc.disturbance == Disturbance::kZero;
+    zero_disturbance += DisturbanceOf(sc) == Disturbance::kZero;
     EXPECT_EQ(sc.t_final, 1.0);  // the base is kept
   }
   // U(-1, 1): mean 0, variance 1/3; the mean of 1000 has sd 0.0183, 4 sd = 0.073.

@@ -18,9 +18,11 @@ namespace t3tune {
 
 // A full parameter file (t3tune-params/1, or tune's tuned.json with its whole controller) replaces the
 // controller; a plain {"gains": {...}} object only sets those gains. InputError names the file and the key.
+// With take_scenario (no config given), a tuned.json's `scenario` (what it was tuned on) replaces the scenario.
 void ApplySimulateParams(const std::string& params_path, SimConfig* config, bool take_scenario = false);
 // The same for a JSON value already read; `source` names it in messages.
-void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& source, SimConfig* config);
+void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& source, SimConfig* config,
+                             bool take_scenario = false);
 
 struct SimulateJob {
   RolloutResult result;
