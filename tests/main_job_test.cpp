@@ -56,8 +56,8 @@ TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
     const CsvTable traj = ReadCsv((dir / "simulate" / (std::string(run) + "_trajectory.csv")).string());
     EXPECT_EQ(traj.NumRows(), 10001u) << run;
   }
-  EXPECT_EQ(ReadCsv((dir / "compare/table2.csv").string()).NumRows(), 9u);
-  EXPECT_EQ(ReadJsonFile((dir / "compare/table2.json").string()).at("cells").size(), 9u);
+  EXPECT_EQ(ReadCsv((dir / "compare/table2.csv").string()).NumRows(), 30u);  // 3 types x (5 + 5) intensities
+  EXPECT_EQ(ReadJsonFile((dir / "compare/table2.json").string()).at("cells").size(), 30u);
   for (const char* png : {"errors", "inputs", "sliding", "estimate", "membership", "tuning_history", "table2"}) {
     EXPECT_TRUE(IsPng(dir / "plots" / (std::string(png) + ".png"))) << png;
   }

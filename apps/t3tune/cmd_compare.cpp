@@ -1,4 +1,4 @@
-// t3tune compare [--out DIR] [--seeds N] [--threads N] [--preset default|paper]: the paper's Table 2.
+// t3tune compare [--out DIR] [--log L.csv] [--gains common,tuned] [--seeds N] ...: the paper's Table 2, fair.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -7,6 +7,8 @@
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "workflows/run_plots.hpp"
+#include "workflows/figure.hpp"
 #include "workflows/table2_experiment.hpp"
 
 namespace t3tune::app {
@@ -14,11 +16,19 @@ namespace {
 
 struct CompareOptions {
   std::string out_dir = "runs/compare";
-  int seeds = 10;
+  std::string log_path;  // empty: ClosedLoopIdentLog(log_seed)
+  std::uint64_t log_seed = 1;
+  int seeds = 20;
   int threads = 0;
   double t_final = 10.0;
   std::string preset = "default";
-  std::vector<double> variances = {0.0, 0.05, 0.1};
+  std::vector<std::string> gains = {"common"};
+  std::string spec = std::string(T3TUNE_SOURCE_DIR) + "/tuning/paper.yaml";
+  int tune_evaluations = 60;
+  double initial_spread = 0.1;
+  std::vector<double> process = Table2Options().process_intensities;
+  std::vector<double> measurement = Table2Options().measurement_intensities;
+  bool plot = true;
 };
 
 void RunCompare(const CompareOptions& o) {
@@ -28,42 +38,82 @@ void RunCompare(const CompareOptions& o) {
     throw InputError("--preset: expected paper or default, got '" + o.preset + "'");
   }
   t.controller = MakeControllerConfig(preset);
+  t.gains.clear();
+  for (const std::string& g : o.gains) {
+    if (g == "common") t.gains.push_back(Table2Gains::kCommon);
+    else if (g == "tuned") t.gains.push_back(Table2Gains::kTuned);
+    else throw InputError("--gains: expected common or tuned, got '" + g + "'");
+  }
+  t.tuning_spec = o.spec;
+  t.tune_evaluations = o.tune_evaluations;
   t.seeds = o.seeds;
   t.threads = o.threads;
-  t.variances = o.variances;
+  t.initial_error_spread = o.initial_spread;
+  t.process_intensities = o.process;
+  t.measurement_intensities = o.measurement;
   t.scenario.t_final = o.t_final;
   std::string why;
   if (!t.IsValid(&why)) throw InputError("compare: " + why);
-  std::fprintf(stderr, "t3tune compare: %zu types x %zu variances x %d seeds ...\n", t.types.size(),
-               t.variances.size(), t.seeds);
-  const Table2Result r = RunTable2Experiment(t);
-  std::printf("Table 2 (closed loop, %s preset, process noise on z3', %d seeds, T = %g s)\n%s", o.preset.c_str(),
-              o.seeds, o.t_final, r.FormatTable().c_str());
-  std::printf("%d rollouts in %.2f s; written %s/table2.csv and %s/table2.json\n", r.rollouts, r.wall_seconds,
-              o.out_dir.c_str(), o.out_dir.c_str());
+  const IdentLog log = o.log_path.empty()
+                           ? ParseIdentLog(FormatCsv(ClosedLoopIdentLog(o.log_seed)), "closed-loop log (generated)")
+                           : ReadIdentLog(o.log_path);
+  std::fprintf(stderr, "t3tune compare: %zu types identified from %s; %zu gains modes x %zu intensities x %d seeds ...\n",
+               t.types.size(), o.log_path.empty() ? "a generated closed-loop log" : o.log_path.c_str(),
+               t.gains.size(), t.process_intensities.size() + t.measurement_intensities.size(), t.seeds);
+  const Table2Result r = RunTable2Experiment(log, t);
+  std::printf("Table 2 (closed loop, %s preset, T = %g s, each type identified from the same log)\n%s", o.preset.c_str(),
+              o.t_final, r.FormatTable().c_str());
   nlohmann::json j = r.ToJson();
   j["preset"] = o.preset;
   j["t_final"] = o.t_final;
   j["seeds"] = o.seeds;
-  WriteCsvAtomic(o.out_dir + "/table2.csv", r.ToCsv());
+  j["log"] = o.log_path.empty() ? nlohmann::json("generated, seed " + std::to_string(o.log_seed)) : nlohmann::json(o.log_path);
+  const CsvTable csv = r.ToCsv();
+  WriteCsvAtomic(o.out_dir + "/table2.csv", csv);
   WriteJsonFileAtomic(o.out_dir + "/table2.json", j);
+  std::string written = o.out_dir + "/table2.csv and " + o.out_dir + "/table2.json";
+  if (o.plot && GnuplotAvailable()) written += ", " + PlotTable2({"table2", "table2", csv}, o.out_dir);
+  std::printf("%d rollouts in %.2f s; written %s\n", r.rollouts, r.wall_seconds, written.c_str());
 }
 
 }  // namespace
 
 void AddCompareCommand(CLI::App& app) {
   auto opts = std::make_shared<CompareOptions>();
-  CLI::App* cmd = app.add_subcommand("compare", "The paper's Table 2: T1/T2/T3 estimators x noise variances x seeds");
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "The paper's Table 2: T1/T2/T3 each identified from one log, x noise intensities x seeds");
   cmd->footer(
-      "Example:\n  t3tune compare --out runs/compare --seeds 10\n"
-      "Estimation RMSE is the FLS estimate against the clean F(z) - F(zd) + d (SPEC section 1);\n"
-      "mean +- standard deviation over the seeds, printed beside the paper's values.");
-  cmd->add_option("--out", opts->out_dir, "Output directory (table2.csv, table2.json)")->capture_default_str();
+      "Example:\n  t3tune compare --out runs/compare --seeds 20 --gains common,tuned\n"
+      "Each type is identified on its own from the same log (generated, or --log) with the same options.\n"
+      "Noise is an intensity (PSD): process q [unit^2/s] held per Ts with variance q/Ts on z3', measurement\n"
+      "r [unit^2 s] with variance r/Ts on each measured z_i. Estimation RMSE: the FLS estimate against the clean\n"
+      "F(z) - F(zd) + d, also over t < 2 s and t >= 2 s beside the trivial estimate 0. Mean +- 95 % interval over\n"
+      "the seeds; p = paired Wilcoxon signed-rank test against the previous type (T2 vs T1, T3 vs T2).");
+  cmd->add_option("--out", opts->out_dir, "Output directory (table2.csv, table2.json, table2.png)")->capture_default_str();
+  cmd->add_option("--log", opts->log_path, "Identification log (CSV with t, e1, e3, F_true ...); default: generated");
+  cmd->add_option("--log-seed", opts->log_seed, "Seed of the generated identification log")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per cell")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", opts->threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 1024));
-  cmd->add_option("--preset", opts->preset, "Controller preset: default or paper")->capture_default_str();
+  cmd->add_option("--preset", opts->preset, "Controller preset of the common gains: default or paper")
+      ->capture_default_str();
+  cmd->add_option("--gains", opts->gains, "common (one untuned set) and/or tuned (re-tuned per type)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--spec", opts->spec, "Tuning spec for --gains tuned")->capture_default_str();
+  cmd->add_option("--tune-evaluations", opts->tune_evaluations, "Tuning budget per type")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--initial-spread", opts->initial_spread, "Std of the per-seed perturbation of e(0)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--horizon", opts->t_final, "Horizon T [s]")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--variances", opts->variances, "Process-noise variances")->delimiter(',')->capture_default_str();
+  cmd->add_option("--process-intensities", opts->process, "Process-noise intensities q [unit^2/s]")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--measurement-intensities", opts->measurement, "Measurement-noise intensities r [unit^2 s]")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_flag("!--no-plot", opts->plot, "Do not draw table2.png");
   cmd->callback([opts] { RunCompare(*opts); });
 }
 

@@ -89,7 +89,9 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
     for (const FigureSeries& ser : p.series) {
       s += "$d" + std::to_string(block++) + " << EOD\n";
       for (size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i) {
-        s += FormatDouble(ser.x[i]) + " " + FormatDouble(ser.y[i]) + "\n";
+        s += FormatDouble(ser.x[i]) + " " + FormatDouble(ser.y[i]);
+        if (!ser.y_error.empty()) s += " " + FormatDouble(i < ser.y_error.size() ? ser.y_error[i] : 0.0);
+        s += "\n";
       }
       s += "EOD\n";
     }
@@ -102,11 +104,15 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
     s += "set xlabel " + GnuplotQuote(p.x_label) + "\n";
     s += "set ylabel " + GnuplotQuote(p.y_label) + "\n";
     s += p.log_y ? "set logscale y\n" : "unset logscale y\n";
+    s += p.log_x ? "set logscale x\n" : "unset logscale x\n";
     s += "plot ";
     for (size_t k = 0; k < p.series.size(); ++k) {
       const FigureSeries& ser = p.series[k];
-      s += (k ? ", " : "") + std::string("$d") + std::to_string(block++) + " using 1:2 with " +
-           (ser.points ? "points pt 7 ps 0.6" : "lines lw 1.5") + (ser.dashed ? " dt 2" : "") +
+      const std::string style = !ser.y_error.empty() ? "yerrorlines lw 1.5 pt 7 ps 0.5"
+                                : ser.points         ? "points pt 7 ps 0.6"
+                                                     : "lines lw 1.5";
+      s += (k ? ", " : "") + std::string("$d") + std::to_string(block++) +
+           (ser.y_error.empty() ? " using 1:2 with " : " using 1:2:3 with ") + style + (ser.dashed ? " dt 2" : "") +
            (ser.colour > 0 ? " lc " + std::to_string(ser.colour) : "") + " title " + GnuplotQuote(ser.title);
     }
     if (p.series.empty()) s += "NaN notitle";

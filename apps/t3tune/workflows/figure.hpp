@@ -17,12 +17,14 @@ struct FigureSeries {
   bool points = false;  // markers instead of a line
   bool dashed = false;
   int colour = 0;       // 1-based gnuplot line colour index; 0: next in the cycle
+  std::vector<double> y_error{};  // non-empty: +- y_error[i] error bars (one per point)
 };
 
 struct FigurePanel {
   std::string title, x_label, y_label;
   std::vector<FigureSeries> series;
   bool log_y = false;
+  bool log_x = false;
 };
 
 // Throws InputError when gnuplot is missing or fails; the PNG appears only when complete.

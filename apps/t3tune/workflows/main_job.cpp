@@ -84,37 +84,10 @@ std::string IdentificationTable(const MainJobOptions& o, MainJobReport* report) 
   return text;
 }
 
-// Step 2a: the robot log. The closed loop runs with process noise; the logged states carry measurement noise.
+// Step 2a: the robot log (ClosedLoopIdentLog: process noise in the loop, measurement noise on the logged z).
 std::string WriteRobotLog(const MainJobOptions& o, MainJobReport* report) {
-  SimConfig c = DefaultSimConfig(ControllerPreset::kDefault);
-  c.scenario.process_noise_variance = 0.05;
-  c.scenario.process_seed = o.seed;
-  RolloutWorkspace ws(c.controller);
-  Trajectory traj;
-  const RolloutResult r = Simulate(c.controller, c.scenario, &ws, &traj);
-  if (r.diverged()) throw std::runtime_error("the logging run diverged: " + r.reason);
-  CsvTable full = TrajectoryToCsv(traj);
-  CsvTable log;
-  GaussianNoise noise(o.seed + 100, 1e-4);
-  const std::vector<std::string> states = {"z1", "z2", "z3"};
-  log.AddColumn("t", full.Column("t", "trajectory"));
-  std::vector<std::vector<double>> measured(3);
-  for (int i = 0; i < 3; ++i) {
-    measured[static_cast<size_t>(i)] = full.Column(states[static_cast<size_t>(i)], "trajectory");
-    for (double& v : measured[static_cast<size_t>(i)]) v += noise.Next();
-  }
-  for (int i = 0; i < 3; ++i) log.AddColumn(states[static_cast<size_t>(i)], measured[static_cast<size_t>(i)]);
-  log.AddColumn("u1", full.Column("u1", "trajectory"));
-  log.AddColumn("u2", full.Column("u2", "trajectory"));
-  for (int i = 0; i < 3; ++i) {
-    std::vector<double> e = measured[static_cast<size_t>(i)];
-    const std::vector<double>& zd = full.Column("zd" + std::to_string(i + 1), "trajectory");
-    for (size_t k = 0; k < e.size(); ++k) e[k] -= zd[k];
-    log.AddColumn("e" + std::to_string(i + 1), e);
-  }
-  log.AddColumn("F_true", full.Column("F_true", "trajectory"));
   const std::string path = o.out_dir + "/identification/robot_log.csv";
-  WriteCsvAtomic(path, log);
+  WriteCsvAtomic(path, ClosedLoopIdentLog(o.seed));
   report->artefacts.push_back(path);
   return path;
 }
@@ -123,12 +96,7 @@ std::string WriteRobotLog(const MainJobOptions& o, MainJobReport* report) {
 FlsModel IdentifyEstimator(const MainJobOptions& o, const std::string& log_path, MainJobReport* report,
                            std::string* text) {
   const IdentLog log = ReadIdentLog(log_path);
-  IdentifyOptions io;
-  io.type = FlsType::kT3;
-  io.frame = IdentFrame::kError;
-  io.inputs = {"e1", "e3"};
-  io.mfs = {5};
-  io.num_threads = 1;
+  const IdentifyOptions io = EstimatorIdentifyOptions(FlsType::kT3);
   IdentifySummary s;
   FlsModel m = Identify(log, io, &s);
   const std::string path = o.out_dir + "/identification/estimator_model.json";
@@ -242,16 +210,15 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   }
 
   Progress("running the Table 2 experiment ...");
-  Table2Options t2;
+  Table2Options t2;  // common (default-preset) gains; each type identified from the robot log
   t2.seeds = o.compare_seeds;
   t2.threads = threads;
-  t2.controller = tuned_controller;
-  const Table2Result table2 = RunTable2Experiment(t2);
+  const Table2Result table2 = RunTable2Experiment(ReadIdentLog(log_path), t2);
   WriteCsvAtomic(o.out_dir + "/compare/table2.csv", table2.ToCsv());
   WriteJsonFileAtomic(o.out_dir + "/compare/table2.json", table2.ToJson());
   report.artefacts.push_back(o.out_dir + "/compare/table2.csv");
   report.artefacts.push_back(o.out_dir + "/compare/table2.json");
-  text += "\n" + Line("Table 2 in closed loop (tuned gains, estimator seeded by the identified model, %d seeds):",
+  text += "\n" + Line("Table 2 in closed loop (common default gains, each type identified from the robot log, %d seeds):",
                       o.compare_seeds) +
           table2.FormatTable();
 

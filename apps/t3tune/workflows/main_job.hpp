@@ -25,7 +25,7 @@ struct MainJobOptions {
   std::string spec_path;       // empty: <source>/tuning/paper.yaml
   std::string datasets_dir;    // empty: <source>/datasets
   int tune_evaluations = 150;  // the tuner's budget (the spec's own is 400)
-  int compare_seeds = 10;
+  int compare_seeds = 20;
   int threads = 0;             // 0: all cores
   std::uint64_t seed = 1;
   bool identification_table = true;

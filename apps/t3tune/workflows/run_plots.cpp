@@ -2,6 +2,8 @@
 
 #include "workflows/figure.hpp"
 
+#include <cstdio>
+
 namespace t3tune {
 namespace {
 
@@ -56,35 +58,53 @@ std::string PlotTuningHistory(const LabelledTable& h, const std::string& out_dir
 }
 
 std::string PlotTable2(const LabelledTable& t, const std::string& out_dir) {
+  // One panel per (noise kind, metric) for the first gains mode of the table; intensities on a log axis, the
+  // intensity 0 drawn one decade below the smallest non-zero one; error bars = 95 % intervals; each series'
+  // title lists the paired Wilcoxon p-values against the previous type, level by level.
+  const std::vector<double>& gains = t.table.Column("gains", t.source);
+  const std::vector<double>& noise = t.table.Column("noise", t.source);
   const std::vector<double>& type = t.table.Column("type", t.source);
-  const std::vector<double>& var = t.table.Column("variance", t.source);
-  const std::vector<double>& est = t.table.Column("estimation_rmse_mean", t.source);
-  const std::vector<double>& trk = t.table.Column("tracking_rmse_mean", t.source);
-  const std::vector<double>& paper = t.table.Column("paper_rmse", t.source);
-  FigurePanel pe{"Table 2: estimation RMSE (ours: lines; paper: points)", "noise variance", "RMSE", {}, true};
-  FigurePanel pt{"tracking RMSE", "noise variance", "RMSE", {}};
-  for (int k = 1; k <= 3; ++k) {
-    const std::string name = "T" + std::to_string(k);
-    FigureSeries e{name + " ours", {}, {}}, p{name + " paper", {}, {}, true}, tr{name, {}, {}};
-    e.colour = p.colour = tr.colour = k;
-    for (size_t r = 0; r < type.size(); ++r) {
-      if (static_cast<int>(type[r]) != k) continue;
-      e.x.push_back(var[r]);
-      e.y.push_back(est[r]);
-      tr.x.push_back(var[r]);
-      tr.y.push_back(trk[r]);
-      if (paper[r] > 0.0) {
-        p.x.push_back(var[r]);
-        p.y.push_back(paper[r]);
-      }
+  const std::vector<double>& q = t.table.Column("intensity", t.source);
+  std::vector<FigurePanel> panels;
+  for (int kind = 0; kind < 2; ++kind) {
+    double smallest = 0.0;
+    for (size_t r = 0; r < q.size(); ++r) {
+      if (static_cast<int>(noise[r]) == kind && q[r] > 0.0 && (smallest == 0.0 || q[r] < smallest)) smallest = q[r];
     }
-    if (e.x.empty()) continue;
-    pe.series.push_back(e);
-    if (!p.x.empty()) pe.series.push_back(p);
-    pt.series.push_back(tr);
+    if (smallest == 0.0) smallest = 1.0;
+    const std::string axis = kind == 0 ? "process-noise intensity q [unit^2/s] (0 drawn at left end)"
+                                       : "measurement-noise intensity r [unit^2 s] (0 drawn at left end)";
+    for (const char* metric : {"estimation_rmse", "tracking_rmse"}) {
+      const std::vector<double>& mean = t.table.Column(std::string(metric) + "_mean", t.source);
+      const std::vector<double>& ci = t.table.Column(std::string(metric) + "_ci95", t.source);
+      const std::vector<double>& pv = t.table.Column(metric == std::string("estimation_rmse") ? "estimation_p"
+                                                                                                : "tracking_p", t.source);
+      FigurePanel panel{std::string(kind == 0 ? "process noise: " : "measurement noise: ") + metric +
+                            " (mean, 95 % interval)", axis, "RMSE", {}, false, true};
+      for (int k = 1; k <= 3; ++k) {
+        FigureSeries ser{"T" + std::to_string(k), {}, {}};
+        ser.colour = k;
+        std::string ps;
+        for (size_t r = 0; r < type.size(); ++r) {
+          if (static_cast<int>(type[r]) != k || static_cast<int>(noise[r]) != kind || gains[r] != gains[0]) continue;
+          ser.x.push_back(q[r] > 0.0 ? q[r] : smallest / 10.0);
+          ser.y.push_back(mean[r]);
+          ser.y_error.push_back(ci[r]);
+          if (pv[r] >= 0.0) {
+            char buf[16];
+            std::snprintf(buf, sizeof(buf), "%s%.2g", ps.empty() ? "" : " ", pv[r]);
+            ps += buf;
+          }
+        }
+        if (ser.x.empty()) continue;
+        if (!ps.empty()) ser.title += " (p vs T" + std::to_string(k - 1) + ": " + ps + ")";
+        panel.series.push_back(ser);
+      }
+      if (!panel.series.empty()) panels.push_back(panel);
+    }
   }
   const std::string path = out_dir + "/table2.png";
-  WritePngFigure(path, {pe, pt});
+  WritePngFigure(path, panels);
   return path;
 }
 
