@@ -16,6 +16,7 @@
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "workflows/model_plots.hpp"
+#include "workflows/oracle_benchmark.hpp"
 #include "workflows/run_plots.hpp"
 #include "workflows/table2_experiment.hpp"
 #include "t3tune/sim/noise.hpp"
@@ -189,7 +190,7 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   Progress("simulating the case study with the default and the tuned controller ...");
   SimConfig base = DefaultSimConfig(ControllerPreset::kDefault);
   std::vector<LabelledTable> runs;
-  text += Line("Case study (e(0) = [1, 0, 1], no noise; the disturbance imposes a tracking floor of about 0.7):");
+  text += Line("Case study (e(0) = [1, 0, 1], no noise; the oracle rows are given the true Delta: the limit):");
   text += Line("  %-8s %-10s %-14s %-10s %-10s %-10s", "gains", "status", "tracking_rmse", "energy", "peak_u",
                "saturated");
   for (int k = 0; k < 2; ++k) {
@@ -207,6 +208,14 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
     WriteCsvAtomic(path, csv);
     report.artefacts.push_back(path);
     runs.push_back({label, path, std::move(csv)});
+  }
+  for (OracleTarget target : {OracleTarget::kSpread, OracleTarget::kMinNorm}) {
+    OracleOptions oo;
+    oo.target = target;
+    const OracleResult r = RunOracle(base.scenario, oo);
+    text += Line("  %-8s %-10s %-14.4f %-10.3f %-10.3f %.2f %%  (oracle, target %s; t >= 2 s: %.4f)", "oracle",
+                 r.diverged ? "diverged" : "ok", r.metrics.tracking_rmse, r.metrics.energy, r.metrics.peak_u,
+                 100.0 * r.metrics.saturated_fraction, OracleTargetToString(target), r.tracking_rmse_late);
   }
 
   Progress("running the Table 2 experiment ...");
