@@ -1,6 +1,8 @@
 #include "workflows/table2_experiment.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -145,20 +147,33 @@ Table2Result RunTable2Experiment(const IdentLog& log, const Table2Options& o) {
   r.window_split = o.window_split;
   const int nt = static_cast<int>(o.types.size());
 
-  // Each type identified on its own from the same log, same options.
-  for (FlsType type : o.types) {
-    Table2Identification id;
-    id.type = type;
-    id.options = o.identify;
-    id.options.type = type;
-    IdentifySummary s;
-    id.model = Identify(log, id.options, &s);
-    id.train_rmse = s.train_rmse;
-    id.validation_rmse = s.validation_rmse;
-    id.validation_truth_rmse = s.validation_truth_rmse;
-    id.iterations = static_cast<int>(s.solver.iterations.size());
-    id.seconds = s.total_seconds;
-    r.identifications.push_back(std::move(id));
+  // Each type identified on its own from the same log, same options; the types in parallel (each fit is
+  // single-threaded and independent, so the models are the same whatever the thread count).
+  r.identifications.resize(static_cast<size_t>(nt));
+  std::vector<std::exception_ptr> failures(static_cast<size_t>(nt));
+#ifdef T3TUNE_WITH_OPENMP
+  const int id_threads = std::min(nt, o.threads > 0 ? o.threads : omp_get_max_threads());
+#pragma omp parallel for num_threads(id_threads) schedule(dynamic, 1)
+#endif
+  for (int ti = 0; ti < nt; ++ti) {
+    try {
+      Table2Identification& id = r.identifications[static_cast<size_t>(ti)];
+      id.type = o.types[static_cast<size_t>(ti)];
+      id.options = o.identify;
+      id.options.type = id.type;
+      IdentifySummary s;
+      id.model = Identify(log, id.options, &s);
+      id.train_rmse = s.train_rmse;
+      id.validation_rmse = s.validation_rmse;
+      id.validation_truth_rmse = s.validation_truth_rmse;
+      id.iterations = static_cast<int>(s.solver.iterations.size());
+      id.seconds = s.total_seconds;
+    } catch (...) {
+      failures[static_cast<size_t>(ti)] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
   }
 
   // The controller of every (gains mode, type).

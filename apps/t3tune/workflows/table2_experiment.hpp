@@ -60,7 +60,7 @@ struct Table2Options {
   std::vector<FlsType> types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
   // Intensities (0 allowed) of each sweep; an empty list skips that kind.
   std::vector<double> process_intensities = {0.0, 1e-4, 1e-3, 1e-2, 1e-1};        // [unit^2 / s]
-  std::vector<double> measurement_intensities = {0.0, 1e-8, 1e-7, 1e-6, 1e-5};    // [unit^2 s]
+  std::vector<double> measurement_intensities = {0.0, 1e-7, 1e-6, 1e-5, 1e-4};    // [unit^2 s]
   int seeds = 20;
   std::uint64_t first_seed = 1;
   double initial_error_spread = 0.1;  // standard deviation of the per-seed perturbation of e(0) (>= 0)
@@ -77,7 +77,7 @@ struct Table2Options {
 
 // What each type's identification gave (recorded: the fairness of the experiment is checkable).
 struct Table2Identification {
-  FlsType type;
+  FlsType type = FlsType::kT3;
   FlsModel model;
   IdentifyOptions options;
   double train_rmse = 0.0, validation_rmse = 0.0, validation_truth_rmse = 0.0;
@@ -86,7 +86,7 @@ struct Table2Identification {
 };
 
 struct Table2Tuning {
-  FlsType type;
+  FlsType type = FlsType::kT3;
   ControllerGains gains;
   double initial_cost = 0.0, best_cost = 0.0;
   int evaluations = 0;
