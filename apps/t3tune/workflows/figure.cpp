@@ -104,7 +104,7 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
     s += "set xlabel " + GnuplotQuote(p.x_label) + "\n";
     s += "set ylabel " + GnuplotQuote(p.y_label) + "\n";
     s += p.log_y ? "set logscale y\n" : "unset logscale y\n";
-    s += p.log_x ? "set logscale x\n" : "unset logscale x\n";
+    s += p.log_x ? "set logscale x\nset format x '%.0e'\n" : "unset logscale x\nset format x '% h'\n";
     s += "plot ";
     for (size_t k = 0; k < p.series.size(); ++k) {
       const FigureSeries& ser = p.series[k];

@@ -79,7 +79,8 @@ std::string PlotTable2(const LabelledTable& t, const std::string& out_dir) {
       const std::vector<double>& ci = t.table.Column(std::string(metric) + "_ci95", t.source);
       const std::vector<double>& pv = t.table.Column(metric == std::string("estimation_rmse") ? "estimation_p"
                                                                                                 : "tracking_p", t.source);
-      FigurePanel panel{std::string(kind == 0 ? "process noise: " : "measurement noise: ") + metric +
+      const std::string mode = gains.empty() || gains[0] == 0.0 ? "common gains" : "tuned gains";
+      FigurePanel panel{std::string(kind == 0 ? "process noise: " : "measurement noise: ") + metric + ", " + mode +
                             " (mean, 95 % interval)", axis, "RMSE", {}, false, true};
       for (int k = 1; k <= 3; ++k) {
         FigureSeries ser{"T" + std::to_string(k), {}, {}};
