@@ -46,15 +46,17 @@ TEST(OracleBenchmark, CaseStudyTrackingLimits) {
     OracleTarget target;
     bool disturbance;
     double rmse, late;
+    bool best = false;  // BestOracleOptions' gains instead of the default preset's
   };
   const Row rows[] = {{OracleTarget::kZero, true, 0.992, 0.827},
                       {OracleTarget::kSpread, true, 0.806, 0.503},
                       {OracleTarget::kMinNorm, true, 0.804, 0.490},
-                      {OracleTarget::kMinNorm, false, 0.602, 0.034}};
+                      {OracleTarget::kMinNorm, false, 0.602, 0.034},
+                      {OracleTarget::kMinNorm, true, 0.789, 0.492, true}};
   for (const Row& row : rows) {
     Scenario s;
     if (!row.disturbance) s.disturbance = Disturbance::kZero;
-    OracleOptions o;
+    OracleOptions o = row.best ? BestOracleOptions() : OracleOptions();
     o.target = row.target;
     const OracleResult r = RunOracle(s, o);
     std::printf("oracle %-8s d %s: tracking RMSE %.4f, over t >= 2 s %.4f (target alone %.4f), TV %.0f\n",
@@ -69,6 +71,10 @@ TEST(OracleBenchmark, CaseStudyTrackingLimits) {
     // term, so it is not held as closely.)
     if (row.target == OracleTarget::kMinNorm) {
       EXPECT_LT(r.tracking_rmse_late, r.target_rmse_late + 0.05);
+    }
+    // The best oracle does not chatter (total variation of u 20, the default preset's is 26).
+    if (row.best) {
+      EXPECT_LT(r.metrics.total_variation, 30.0);
     }
   }
 }

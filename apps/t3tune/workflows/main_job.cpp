@@ -209,9 +209,10 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
     report.artefacts.push_back(path);
     runs.push_back({label, path, std::move(csv)});
   }
-  for (OracleTarget target : {OracleTarget::kSpread, OracleTarget::kMinNorm}) {
-    OracleOptions oo;
-    oo.target = target;
+  for (bool best : {false, true}) {
+    OracleOptions oo = best ? BestOracleOptions() : OracleOptions();
+    if (!best) oo.target = OracleTarget::kSpread;  // with the default preset's P, q0, b_reg
+    const OracleTarget target = oo.target;
     const OracleResult r = RunOracle(base.scenario, oo);
     text += Line("  %-8s %-10s %-14.4f %-10.3f %-10.3f %.2f %%  (oracle, target %s; t >= 2 s: %.4f)", "oracle",
                  r.diverged ? "diverged" : "ok", r.metrics.tracking_rmse, r.metrics.energy, r.metrics.peak_u,

@@ -63,6 +63,16 @@ const char* OracleTargetToString(OracleTarget t) {
   return "?";
 }
 
+OracleOptions BestOracleOptions() {
+  OracleOptions o;
+  o.target = OracleTarget::kMinNorm;
+  o.gains.Set(GainId::kQ0, 1000.0);
+  o.gains.Set(GainId::kL11, 2.0);
+  o.gains.Set(GainId::kL22, 1.0);
+  o.gains.Set(GainId::kL33, 10.0);
+  return o;
+}
+
 OracleResult RunOracle(const Scenario& scenario, const OracleOptions& o) {
   std::string why;
   if (!scenario.IsValid(&why)) throw std::invalid_argument(why);

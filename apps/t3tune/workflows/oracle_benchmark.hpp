@@ -46,6 +46,11 @@ struct OracleResult {
   double target_rmse_late = 0.0;   // RMS of |e*| over t >= late_from (what perfect target tracking would give)
 };
 
+// The best oracle found: target kMinNorm, q0 = 1000, L = diag(2, 1, 10) (P = diag(4, 1, 100)), the lowest
+// tracking RMSE of a 72-point grid q0 in {1, 10, 100, 1000} x l11 in {0.5, 2} x l22 in {1, 5, 20} x
+// l33 in {1, 3, 10} on the case study (0.789, total variation of u 20: no chattering).
+OracleOptions BestOracleOptions();
+
 // e*(t) of `target` for the plant at time t (z3d: the reference's third state, integrated by the caller).
 void OracleTargetAt(OracleTarget target, const ChainedPlant& plant, double t, double z3d, double* e_star);
 
