@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include <memory>
+
+#include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/dynamics/reference.hpp"
 #include "workflows/oracle_benchmark.hpp"
 
@@ -13,14 +16,16 @@ namespace t3tune {
 namespace {
 
 TEST(OracleBenchmark, MinNormTargetHoldsE3AndIsMinimal) {
-  const ChainedPlant plant;  // the case study
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const CaseStudyReference reference;
   for (double t : {0.3, 2.0, 5.0, 7.5}) {
-    double e[3];
-    OracleTargetAt(OracleTarget::kMinNorm, plant, t, 0.0, e);
-    const ReferenceSample ref = Reference::Sample(plant, t, 0.0);
+    double e[3], zd[3], ud[2];
+    const double s[1] = {0.0};
+    reference.Kinematics(t, s, zd, ud);
+    OracleTargetAt(OracleTarget::kMinNorm, plant, true, t, zd, ud, e);
     // h(e) = Delta(e) + e2 u1d = e1 + e2 (2 zd2 + e2) + e3 + d + e2 u1d = 0 (written out for F = z1 + z2^2 + z3).
-    const double c = 2.0 * ref.zd[1] + ref.ud[0];
-    const double h = e[0] + e[1] * (c + e[1]) + e[2] + plant.D(t);
+    const double c = 2.0 * zd[1] + ud[0];
+    const double h = e[0] + e[1] * (c + e[1]) + e[2] + std::sin(0.1 * M_PI * t);
     EXPECT_NEAR(h, 0.0, 1e-6) << t;
     // Lagrange condition of min |e|^2 s.t. h = 0: e parallel to grad h = (1, c + 2 e2, 1).
     const double g[3] = {1.0, c + 2.0 * e[1], 1.0};
@@ -34,8 +39,10 @@ TEST(OracleBenchmark, MinNormTargetHoldsE3AndIsMinimal) {
       EXPECT_NEAR(e[2], -0.4125355146, 1e-7);
     }
   }
-  double spread[3];
-  OracleTargetAt(OracleTarget::kSpread, plant, 5.0, 0.0, spread);
+  double spread[3], zd[3], ud[2];
+  const double s[1] = {0.0};
+  reference.Kinematics(5.0, s, zd, ud);
+  OracleTargetAt(OracleTarget::kSpread, plant, true, 5.0, zd, ud, spread);
   EXPECT_DOUBLE_EQ(spread[0], -1.0 / 3.0);
 }
 
@@ -55,7 +62,7 @@ TEST(OracleBenchmark, CaseStudyTrackingLimits) {
                       {OracleTarget::kMinNorm, true, 0.789, 0.492, true}};
   for (const Row& row : rows) {
     Scenario s;
-    if (!row.disturbance) s.disturbance = Disturbance::kZero;
+    if (!row.disturbance) s.plant = std::make_shared<BuiltinPlant>(ChainedPlant{PlantFunction::kCaseStudy, Disturbance::kZero});
     OracleOptions o = row.best ? BestOracleOptions() : OracleOptions();
     o.target = row.target;
     const OracleResult r = RunOracle(s, o);

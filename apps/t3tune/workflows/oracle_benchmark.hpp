@@ -1,6 +1,8 @@
-// The oracle benchmark: a controller that is GIVEN the true Delta = F(z) - F(zd) + d (it is built with the true
-// plant; not deployable), under the same constraints as the project's controller (|u_i| <= u_max, inputs held
-// over Ts, RK4 with step dt). It defines the tracking limit the tuned controller is compared with.
+// The oracle benchmark: a controller that is GIVEN the true Delta = F(z) - F(zd) + d (OracleController is built
+// with the scenario's true plant and reference and evaluates them at the measured state; not deployable), under
+// the same constraints as the project's controller (|u_i| <= u_max, inputs held over Ts, the simulator's RK4 with
+// step dt: it runs through Simulate(Controller*, ...)). It defines the tracking limit the tuned controller is
+// compared with.
 //
 // Why e = 0 is not reachable: d enters e3' but not z3d', so with e = 0 and u = ud, e3' = d != 0. Holding e3'
 // at 0 with the inputs at their reference needs h(e) = Delta(e) + e2 u1d = 0; for the case study (F = z1 +
@@ -17,12 +19,16 @@
 //
 //   OracleOptions o;  o.target = OracleTarget::kMinNorm;
 //   OracleResult r = RunOracle(Scenario(), o);   // r.metrics.tracking_rmse, r.tracking_rmse_late
+//   OracleController c(scenario, o);  Simulate(&c, scenario, &loop_workspace);   // or as any Controller
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "t3tune/control/controller_gains.hpp"
-#include "t3tune/dynamics/chained_plant.hpp"
+#include "t3tune/control/controller_interface.hpp"
+#include "t3tune/dynamics/plant.hpp"
+#include "t3tune/dynamics/reference.hpp"
 #include "t3tune/sim/metrics.hpp"
 #include "t3tune/sim/scenario.hpp"
 
@@ -51,8 +57,29 @@ struct OracleResult {
 // l33 in {1, 3, 10} on the case study (0.789, total variation of u 20: no chattering).
 OracleOptions BestOracleOptions();
 
-// e*(t) of `target` for the plant at time t (z3d: the reference's third state, integrated by the caller).
-void OracleTargetAt(OracleTarget target, const ChainedPlant& plant, double t, double z3d, double* e_star);
+// e*(t) of `target` for the plant at time t, the reference at zd, ud (following the plant: Delta = F(z) - F(zd);
+// else Delta = F(z)).
+void OracleTargetAt(OracleTarget target, const UnknownDynamics& plant, bool follows_plant, double t,
+                    const double* zd, const double* ud, double* e_star);
+
+class OracleController final : public Controller {
+ public:
+  OracleController(const Scenario& scenario, const OracleOptions& options);
+  void Reset() override;
+  ControllerOutput Step(const ControllerInput& in) override;
+  std::unique_ptr<Controller> Clone() const override;
+  // RMS of |e*| over the steps at t >= late_from since Reset.
+  double TargetRmsLate() const;
+
+ private:
+  Scenario scenario_;
+  OracleOptions options_;
+  std::unique_ptr<UnknownDynamics> plant_;  // this controller's copy of the true plant
+  double u_prev_[2] = {0.0, 0.0};
+  bool started_ = false;
+  double target_sum_ = 0.0;
+  long target_n_ = 0;
+};
 
 // The scenario's plant, initial error, noise and sampling; Ts must equal the scenario's (the oracle holds u
 // over it). Throws std::invalid_argument for an invalid scenario.
