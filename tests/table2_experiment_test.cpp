@@ -133,6 +133,14 @@ TEST_F(Table2Reduced, WindowsSplitTheEstimationError) {
   }
 }
 
+TEST_F(Table2Reduced, SameNumbersOnOneThread) {
+  Table2Options o = *options_;
+  o.threads = 1;
+  const Table2Result one = RunTable2Experiment(*log_, o);
+  EXPECT_EQ(one.ToJson().at("cells").dump(), result_->ToJson().at("cells").dump());
+  EXPECT_EQ(FormatCsv(one.ToCsv()), FormatCsv(result_->ToCsv()));
+}
+
 TEST(Table2Options, RejectsBadOptions) {
   Table2Options o;
   std::string why;
