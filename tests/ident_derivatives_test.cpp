@@ -40,6 +40,7 @@ IdentifyOptions BenchOptions(bool projection) {
   o.lower_width_factor = 0.9;
   o.split.validation_every = 0;
   o.max_iterations = 4;
+  o.nested = false;  // one Levenberg-Marquardt fit: the steps compared are its steps
   return o;
 }
 

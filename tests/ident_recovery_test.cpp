@@ -61,7 +61,10 @@ TEST(IdentRecovery, KnownT3ModelIsReproduced) {
   const FlsModel fit = FitIdentData(d, o, &s);
   std::printf("%s\n", s.BriefReport().c_str());
   EXPECT_EQ(s.num_validation, 600);
-  EXPECT_GT(s.initial_validation_rmse, 1e-2) << "the start must differ from the truth";
+  // Nested: T1 and T2 first (they cannot represent the T3 truth), then T3; the chain's grid start is far off.
+  ASSERT_EQ(s.stages.size(), 3u);
+  EXPECT_GT(s.stages.front().initial_validation_rmse, 1e-2) << "the start must differ from the truth";
+  EXPECT_GT(s.stages[1].fitted_validation_rmse, 1e-3) << "a T2 cannot reproduce the T3 truth";
   EXPECT_LE(s.validation_rmse, 1e-3) << s.BriefReport();
   EXPECT_LE(s.train_rmse, 1e-3);
   // The fitted model file reproduces the truth off the samples too (a grid over the domain).

@@ -1,6 +1,10 @@
 // t3tune identify --data LOG.csv --out M.json [--type t1|t2|t3] [--inputs z1,z2,z3] [--mfs N[,N...]]
 //                 [--method equation|output] [--derivatives analytic|automatic|numeric] [--threads N]
 //                 [--report R.json]
+//                 [--select [--select-types t1,t2,t3] [--select-mfs 2,3,4,5] [--select-regularisations ...]
+//                  [--select-methods equation,output] [--folds 5] [--seed 1] [--max-fits N] [--table T.csv]
+//                  [--plot P.png]]
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -8,6 +12,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/ident/model_selection.hpp"
+#include "workflows/figure.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -24,7 +31,71 @@ struct IdentifyCommandOptions {
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};
   bool full = false;
+  // --select
+  bool select = false;
+  SelectionOptions selection;
+  std::vector<std::string> select_types = {"t1", "t2", "t3"}, select_methods = {"equation"};
+  std::string table_path, plot_path;
 };
+
+// Mean cross-validation RMSE against the parameter count, one series per type (and the chosen one).
+void PlotCandidates(const std::string& path, const SelectionResult& r) {
+  FigurePanel p{"cross-validation RMSE of every candidate (mean over folds)", "parameters", "RMSE vs y", {}};
+  p.log_y = true;
+  for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
+    FigureSeries s{FlsTypeToString(type), {}, {}};
+    s.points = true;
+    for (const CandidateResult& c : r.candidates) {
+      if (c.evaluated && c.candidate.type == type && std::isfinite(c.mean_rmse)) {
+        s.x.push_back(c.num_parameters);
+        s.y.push_back(c.mean_rmse);
+      }
+    }
+    if (!s.x.empty()) p.series.push_back(s);
+  }
+  const CandidateResult& c = r.candidates[static_cast<size_t>(r.chosen)];
+  FigureSeries chosen{"chosen: " + c.candidate.Name(), {static_cast<double>(c.num_parameters)}, {c.mean_rmse}};
+  chosen.points = true;
+  p.series.push_back(chosen);
+  WritePngFigure(path, {p});
+}
+
+void RunSelect(IdentifyCommandOptions& o, const IdentLog& log) {
+  o.selection.base = o.identify;
+  o.selection.num_threads = o.identify.num_threads;
+  o.selection.types.clear();
+  for (const std::string& t : o.select_types) {
+    FlsType type;
+    if (!StringToFlsType(t, &type)) throw InputError("--select-types: expected t1, t2 or t3, got '" + t + "'");
+    o.selection.types.push_back(type);
+  }
+  o.selection.methods.clear();
+  for (const std::string& m : o.select_methods) {
+    IdentMethod method;
+    if (!StringToIdentMethod(m, &method)) throw InputError("--select-methods: expected equation or output, got '" + m + "'");
+    o.selection.methods.push_back(method);
+  }
+  std::string why;
+  if (!o.selection.IsValid(&why)) throw InputError("identify --select: " + why);
+  const IdentData data = PrepareIdentData(log, o.identify.inputs, o.identify.differentiator, o.identify.split,
+                                          o.identify.frame);
+  AssignFolds(data, o.selection, nullptr);  // bad folds fail here, before any fit and any file
+  const std::string table = o.table_path.empty() ? o.out_path + ".candidates.csv" : o.table_path;
+  const std::string plot = o.plot_path.empty() ? o.out_path + ".candidates.png" : o.plot_path;
+  const SelectionResult r = SelectModel(data, o.selection);
+  WriteModelFile(o.out_path, r.model);
+  WriteFileAtomic(table, r.TableCsv());
+  const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
+  nlohmann::json report = r.ToJson();
+  report["model"] = o.out_path;
+  report["table"] = table;
+  WriteJsonFileAtomic(report_path, report);
+  const bool plotted = GnuplotAvailable();
+  if (plotted) PlotCandidates(plot, r);
+  std::printf("%s\n", r.BriefReport().c_str());
+  std::printf("  model: %s\n  candidates: %s\n  plot: %s\n  report: %s\n", o.out_path.c_str(), table.c_str(),
+              plotted ? plot.c_str() : "(gnuplot not found: no plot)", report_path.c_str());
+}
 
 void RunIdentify(IdentifyCommandOptions o) {
   if (!StringToFlsType(o.type, &o.identify.type)) throw InputError("--type: expected t1, t2 or t3, got '" + o.type + "'");
@@ -45,6 +116,10 @@ void RunIdentify(IdentifyCommandOptions o) {
   std::string why;
   if (!o.identify.IsValid(&why)) throw InputError("identify: " + why);
   const IdentLog log = ReadIdentLog(o.data_path);
+  if (o.select) {
+    RunSelect(o, log);
+    return;
+  }
   IdentifySummary summary;
   const FlsModel model = Identify(log, o.identify, &summary);
   WriteModelFile(o.out_path, model);
@@ -114,6 +189,28 @@ void AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--half-window", o->identify.differentiator.half_window_steps,
                   "Differentiator half-window, in median sampling steps")
+      ->capture_default_str();
+  cmd->add_flag("--select", o->select,
+                "Choose type, MFs, regularisation and method by k-fold cross-validation on time blocks, then "
+                "refit the choice on the whole log (--type, --mfs, --method and the regularisation flags are "
+                "replaced by the candidates)");
+  cmd->add_option("--select-types", o->select_types, "Selection: FLS types")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-mfs", o->selection.mfs, "Selection: MFs per input")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-regularisations", o->selection.regularisations,
+                  "Selection: weights lambda (smoothing = interaction = shape prior = lambda)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--select-methods", o->select_methods, "Selection: equation, output")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--folds", o->selection.folds, "Selection: folds (of whole time blocks)")->capture_default_str();
+  cmd->add_option("--seed", o->selection.seed, "Selection: seed of the block shuffle")->capture_default_str();
+  cmd->add_option("--max-fits", o->selection.max_fits,
+                  "Selection: budget in Levenberg-Marquardt fits (stages x folds; 0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--table", o->table_path, "Selection: candidate table CSV (default OUT.candidates.csv)");
+  cmd->add_option("--plot", o->plot_path, "Selection: candidate plot PNG (default OUT.candidates.png)");
+  cmd->add_option("--block", o->identify.split.block_seconds, "Time block length [s] of the split and the folds")
       ->capture_default_str();
   cmd->add_flag("--full", o->full, "Print Ceres' full report");
   cmd->add_flag("--progress", o->identify.progress, "Print Ceres' iterations");

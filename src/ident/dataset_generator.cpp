@@ -1,5 +1,6 @@
 #include "t3tune/ident/dataset_generator.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -67,12 +68,35 @@ bool DatasetOptions::IsValid(std::string* why) const {
   return true;
 }
 
+RobotDynamics SyntheticRobot(const std::string& name) {
+  RobotDynamics r;
+  r.d = [](double) { return 0.0; };
+  if (name == "smooth") {
+    r.F = [](const double* z) { return std::sin(z[0]) + 0.5 * z[1] * z[1] - 0.3 * z[0] * z[1] + 0.5 * std::tanh(z[2]); };
+  } else if (name == "saturation") {
+    r.F = [](const double* z) { return 2.0 * std::clamp(1.5 * z[0] + z[2], -1.0, 1.0) + 0.5 * z[1]; };
+  } else if (name == "product") {
+    r.F = [](const double* z) { return z[0] * z[1] * z[2] + 0.5 * z[0]; };
+  } else {
+    throw std::invalid_argument("SyntheticRobot: unknown robot '" + name + "' (smooth, saturation, product)");
+  }
+  return r;
+}
+
 CsvTable GenerateDataset(const DatasetOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
   ChainedPlant plant;
   plant.function = o.function;
   plant.disturbance = o.disturbance;
+  RobotDynamics dynamics;
+  dynamics.F = [plant](const double* z) { return plant.F(z); };
+  dynamics.d = [plant](double t) { return plant.D(t); };
+  return GenerateDataset(o, dynamics);
+}
+
+CsvTable GenerateDataset(const DatasetOptions& o, const RobotDynamics& plant) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  if (!plant.F || !plant.d) throw std::invalid_argument("GenerateDataset: RobotDynamics::F and ::d must be set");
   GaussianSampler rng(o.seed);
   const double ts = o.control_period;
   const long steps = std::lround(o.experiment_seconds / ts);
@@ -100,7 +124,12 @@ CsvTable GenerateDataset(const DatasetOptions& o) {
       u[1] = ex.U(1, s);
     };
     auto rhs_with = [&](const double* u, double w) {
-      return [&plant, u, w](double t, const double* z, double* dz) { plant.Derivative(z, u, t, w, dz); };
+      // The chained form (z3' = F(z) + z2 u1 + d(t) + w), summed in ChainedPlant::Derivative's order.
+      return [&plant, u, w](double t, const double* z, double* dz) {
+        dz[0] = u[0];
+        dz[1] = u[1];
+        dz[2] = plant.F(z) + z[1] * u[0] + plant.d(t) + w;
+      };
     };
     // z3(0) from a backward noise-free integration that ends at a random z3(T).
     std::array<double, 3> z = {rng.Uniform(-o.initial_range, o.initial_range),
@@ -130,7 +159,7 @@ CsvTable GenerateDataset(const DatasetOptions& o) {
                                   z[2] + v_std * rng.Normal(),
                                   u[0],
                                   u[1],
-                                  plant.F(z.data()) + plant.D(t)};
+                                  plant.F(z.data()) + plant.d(t)};
         for (int c = 0; c < 7; ++c) cols[static_cast<size_t>(c)].push_back(Round(values[c], o.significant_digits));
         next_row += rng.UniformInt(o.min_steps_per_row, o.max_steps_per_row);
       }

@@ -12,6 +12,7 @@
 #include <ceres/problem.h>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/ident/baseline_models.hpp"
 #include "t3tune/ident/consequent_least_squares.hpp"
 #include "t3tune/ident/equation_error_cost.hpp"
 #include "t3tune/ident/fls_parameter_vector.hpp"
@@ -89,29 +90,14 @@ struct Errors {
   long long zero_denominators = 0;
 };
 
-Errors Measure(const FlsParameterVector& pv, const std::vector<double>& shape, const std::vector<double>& cons,
-               const IdentData& d) {
-  FlsArrays<double> a(pv);
-  pv.Map(shape.data(), cons.data(), &a);
-  FlsWorkspace<double> ws(pv.layout());
-  Errors e;
-  const int n = d.NumInputs();
-  for (int s = 0; s < d.NumSamples(); ++s) {
-    const double y = EvaluateFls(pv.layout(), a.View(), &d.x[static_cast<size_t>(s * n)], &ws);
-    const bool val = d.validation[static_cast<size_t>(s)] != 0;
-    (val ? e.validation : e.train).Add(y - d.y[static_cast<size_t>(s)]);
-    if (d.HasTruth()) (val ? e.validation_truth : e.train_truth).Add(y - d.truth[static_cast<size_t>(s)]);
-  }
-  e.zero_denominators = ws.zero_denominators;
-  return e;
-}
-
-double ValidationZ3Rmse(const FlsParameterVector& pv, const std::vector<double>& shape,
-                        const std::vector<double>& cons, const IdentData& d, const IdentifyOptions& o) {
+// RMSE of z3 simulated over windows of the training (validation = false) or validation runs, each window
+// started at the smoothed measurement, against the measured z3.
+double Z3WindowRmse(const FlsParameterVector& pv, const std::vector<double>& shape, const std::vector<double>& cons,
+                    const IdentData& d, const IdentifyOptions& o, bool validation) {
   Rmse r;
   std::vector<double> pred;
   for (const IdentData::Run& run : d.runs) {
-    if (!run.validation) continue;
+    if (run.validation != validation) continue;
     for (const auto& [b, e] : SplitWindows(run.begin, run.end, o.window_samples)) {
       OutputErrorCost cost(&pv, MakeWindow(d, b, e, o.substeps), nullptr);
       pred.resize(static_cast<size_t>(e - b));
@@ -120,6 +106,13 @@ double ValidationZ3Rmse(const FlsParameterVector& pv, const std::vector<double>&
     }
   }
   return r.Value();
+}
+
+double Z3WindowRmse(const FlsModel& model, const IdentData& d, const IdentifyOptions& o, bool validation) {
+  FlsParameterVector pv(model);
+  std::vector<double> shape(static_cast<size_t>(pv.ShapeSize())), cons(static_cast<size_t>(pv.ConsequentSize()));
+  pv.FromModel(model, shape.data(), cons.data());
+  return Z3WindowRmse(pv, shape, cons, d, o, validation);
 }
 
 std::string Num(double v, int digits = 4) {
@@ -271,11 +264,18 @@ bool IdentifyOptions::IsValid(std::string* why) const {
   }
   std::string w;
   if (!regularisation.IsValid(&w) || !differentiator.IsValid(&w) || !split.IsValid(&w)) return Fail(why, w);
+  if (!(nested_lower_ratio > 0.0) || !(nested_lower_ratio < 1.0)) {
+    return Fail(why, "IdentifyOptions::nested_lower_ratio = " + FormatDouble(nested_lower_ratio) + "; must be in (0, 1)");
+  }
   if (window_samples < 3) {
     return Fail(why, "IdentifyOptions::window_samples = " + std::to_string(window_samples) + "; must be >= 3");
   }
   if (substeps < 1) return Fail(why, "IdentifyOptions::substeps = " + std::to_string(substeps) + "; must be >= 1");
   if (samples_per_block < 1) return Fail(why, "IdentifyOptions::samples_per_block must be >= 1");
+  if (baseline_degree < -1 || baseline_degree > 8) {
+    return Fail(why, "IdentifyOptions::baseline_degree = " + std::to_string(baseline_degree) + "; must be in -1..8");
+  }
+  if (!(baseline_ridge >= 0.0)) return Fail(why, "IdentifyOptions::baseline_ridge must be >= 0");
   return true;
 }
 
@@ -291,27 +291,65 @@ FlsModel Identify(const IdentLog& log, const IdentifyOptions& o, IdentifySummary
   return model;
 }
 
-FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySummary* s) {
-  const Clock::time_point start = Clock::now();
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError(d.source + ": " + why);
-  if (static_cast<int>(o.inputs.size()) != d.NumInputs()) {
-    throw InputError(d.source + ": IdentifyOptions::inputs has " + std::to_string(o.inputs.size()) +
-                     " names but the data has " + std::to_string(d.NumInputs()) + " inputs");
-  }
-  *s = IdentifySummary();
-  s->type = o.type;
-  s->method = o.method;
-  s->derivatives = o.derivatives;
-  s->source = d.source;
-  s->inputs = d.input_names;
-  s->mfs = o.MfsPerInput();
-  s->num_samples = d.NumSamples();
-  s->num_segments = d.num_segments;
-  s->has_truth = d.HasTruth();
-  const int n = d.NumInputs();
+namespace {
 
-  // Training samples (row-major copies for the equation-error blocks and the initial guess).
+Errors MeasureModel(const FlsModel& model, const IdentData& d) {
+  // The model itself, not its parameter vector: FromModel clips wl == wu (a T1 carried into T2) to 1 - 1e-9.
+  FlsEvaluator eval(model);
+  Errors e;
+  const int n = d.NumInputs();
+  for (int k = 0; k < d.NumSamples(); ++k) {
+    const double y = eval.Evaluate(&d.x[static_cast<size_t>(k * n)]);
+    const bool val = d.validation[static_cast<size_t>(k)] != 0;
+    (val ? e.validation : e.train).Add(y - d.y[static_cast<size_t>(k)]);
+    if (d.HasTruth()) (val ? e.validation_truth : e.train_truth).Add(y - d.truth[static_cast<size_t>(k)]);
+  }
+  e.zero_denominators = eval.workspace().zero_denominators;
+  return e;
+}
+
+// A fitted model of `from`'s simpler type as a model of `type` with the same output on every input:
+// T1 -> T2: lower widths = upper widths, lower consequents = upper ones (already stored so), one slice (1, 1);
+// T2 -> T3: `num_slices` slices all at level (1, 1), whose average is the T2 output.
+FlsModel Embed(const FlsModel& from, FlsType type, int num_slices) {
+  FlsModel m = from;
+  m.type = type;
+  m.slices.assign(static_cast<size_t>(type == FlsType::kT3 ? num_slices : 1), FlsSlice{1.0, 1.0});
+  return m;
+}
+
+// What a stage's keep-the-better rule compares, on the training and the validation samples: the quantity
+// the method fits (equation error: the FLS against y; output error: z3 over the shooting windows against
+// the measured z3, since y carries the differentiated measurement noise output error avoids).
+using Criterion = IdentifySummary::Criterion;
+
+Criterion StageCriterion(const FlsModel& model, const Errors& e, const IdentData& d, const IdentifyOptions& o) {
+  Criterion c;
+  c.has_validation = e.validation.count > 0;
+  if (o.method == IdentMethod::kOutputError) {
+    c.train = Z3WindowRmse(model, d, o, false);
+    c.validation = c.has_validation ? Z3WindowRmse(model, d, o, true) : std::nan("");
+  } else {
+    c.train = e.train.Value();
+    c.validation = e.validation.Value();
+  }
+  return c;
+}
+
+// True when `fit` is no worse than `start` on the training samples and (when asked and there are any) on
+// the validation samples: the rule that decides which of the two a stage returns.
+bool NoWorse(const Criterion& fit, const Criterion& start, bool on_validation) {
+  if (!(fit.train <= start.train)) return false;
+  return !on_validation || !start.has_validation || fit.validation <= start.validation;
+}
+
+// One Levenberg-Marquardt fit of a model of o.type (its slices: o.slices or the type's defaults) from
+// `start` (nullptr: the grid and least-squares initial guess). Returns the fit, or `start` when the fit is
+// worse on the training or the validation samples (`kept_start` in the stage report).
+FlsModel FitStage(const IdentData& d, const IdentifyOptions& o, const FlsModel* start, const std::string& start_name,
+                  IdentifySummary* s) {
+  const Clock::time_point begin = Clock::now();
+  const int n = d.NumInputs();
   std::vector<double> x_train, y_train;
   for (int k = 0; k < d.NumSamples(); ++k) {
     if (d.validation[static_cast<size_t>(k)]) continue;
@@ -327,7 +365,7 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
                      std::to_string(min_train));
   }
 
-  // (2) Initial guess: grid over the training range, consequents by least squares.
+  // (2) Initial guess: grid over the training range, consequents by least squares; or the given start.
   std::vector<std::array<double, 2>> ranges(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -347,22 +385,37 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
   if (!o.slices.empty()) initial.slices = o.slices;
   FlsParameterVector pv(initial);
   std::vector<double> shape(static_cast<size_t>(pv.ShapeSize())), cons(static_cast<size_t>(pv.ConsequentSize()));
-  pv.FromModel(initial, shape.data(), cons.data());
   std::vector<double> spacing;
   for (int i = 0; i < n; ++i) {
     const double h = (ranges[static_cast<size_t>(i)][1] - ranges[static_cast<size_t>(i)][0]) / (mfs[static_cast<size_t>(i)] - 1);
     spacing.insert(spacing.end(), static_cast<size_t>(mfs[static_cast<size_t>(i)]), h);
   }
   const LinearPrior cons_prior = ConsequentPrior(pv, o.regularisation, num_train);
-  const LinearPrior shape_prior = ShapePrior(pv, shape.data(), spacing, o.regularisation, num_train);
-  if (!FitConsequents(pv, shape.data(), x_train.data(), y_train.data(), num_train, cons_prior, cons.data())) {
-    throw InputError(d.source + ": the initial least-squares problem is singular; raise the regularisation");
+  if (start != nullptr) {
+    FlsModel restart = *start;
+    restart.slices = initial.slices;  // the T3 stage fits at its own levels from the T2 solution
+    // A T1 carried into T2 has wl = wu, where wl = wu * sigmoid(r) is saturated (r -> inf) and the
+    // Jacobian in r vanishes: start the lower widths just inside (the start itself is kept exact below).
+    const double ratio = o.nested_lower_ratio;
+    for (FlsInput& in : restart.inputs) {
+      for (size_t k = 0; k < in.lower_widths.size(); ++k) {
+        in.lower_widths[k] = std::min(in.lower_widths[k], ratio * in.upper_widths[k]);
+      }
+    }
+    pv.FromModel(restart, shape.data(), cons.data());
+  } else {
+    pv.FromModel(initial, shape.data(), cons.data());
+    if (!FitConsequents(pv, shape.data(), x_train.data(), y_train.data(), num_train, cons_prior, cons.data())) {
+      throw InputError(d.source + ": the initial least-squares problem is singular; raise the regularisation");
+    }
   }
-  const Errors initial_errors = Measure(pv, shape, cons, d);
+  const LinearPrior shape_prior = ShapePrior(pv, shape.data(), spacing, o.regularisation, num_train);
+  const FlsModel start_model = start != nullptr ? *start : pv.ToModel(shape.data(), cons.data());
+  const Errors initial_errors = MeasureModel(start_model, d);
   s->initial_train_rmse = initial_errors.train.Value();
   s->initial_validation_rmse = initial_errors.validation.Value();
   s->initial_validation_truth_rmse = initial_errors.validation_truth.Value();
-  s->initial_guess_seconds = Seconds(start);
+  s->initial_guess_seconds += Seconds(begin);
 
   // (3) Ceres.
   const Clock::time_point solve_start = Clock::now();
@@ -428,19 +481,136 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
   if (projected && !projection->Consequents(shape.data(), cons.data())) {
     throw InputError(d.source + ": the least-squares problem for the consequents became singular");
   }
-  s->solve_seconds = Seconds(solve_start);
+  s->solve_seconds += Seconds(solve_start);
 
-  // (4) Errors of the fitted model.
-  const Errors e = Measure(pv, shape, cons, d);
+  // (4) Keep the better of the fit and its start.
+  FlsModel fitted = pv.ToModel(shape.data(), cons.data());
+  const Errors fit_errors = MeasureModel(fitted, d);
+  IdentifySummary::Stage stage;
+  stage.type = o.type;
+  stage.start = start_name;
+  stage.fitted_from = start_name;
+  stage.initial_train_rmse = initial_errors.train.Value();
+  stage.initial_validation_rmse = initial_errors.validation.Value();
+  stage.fitted_train_rmse = fit_errors.train.Value();
+  stage.fitted_validation_rmse = fit_errors.validation.Value();
+  stage.initial = StageCriterion(start_model, initial_errors, d, o);
+  stage.fitted = StageCriterion(fitted, fit_errors, d, o);
+  stage.kept_start = !NoWorse(stage.fitted, stage.initial, o.keep_start_on_validation);
+  stage.seconds = Seconds(begin);
+  s->stages.push_back(stage);
+  return stage.kept_start ? start_model : fitted;
+}
+
+}  // namespace
+
+FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySummary* s) {
+  const Clock::time_point start = Clock::now();
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(d.source + ": " + why);
+  if (static_cast<int>(o.inputs.size()) != d.NumInputs()) {
+    throw InputError(d.source + ": IdentifyOptions::inputs has " + std::to_string(o.inputs.size()) +
+                     " names but the data has " + std::to_string(d.NumInputs()) + " inputs");
+  }
+  *s = IdentifySummary();
+  s->type = o.type;
+  s->method = o.method;
+  s->derivatives = o.derivatives;
+  s->source = d.source;
+  s->inputs = d.input_names;
+  s->mfs = o.MfsPerInput();
+  s->num_samples = d.NumSamples();
+  s->num_segments = d.num_segments;
+  s->has_truth = d.HasTruth();
+  s->nested = o.nested && o.type != FlsType::kT1;
+
+  // Nesting: T1 from the grid, T2 from the T1 fit, T3 from the T2 fit; each stage returns a model no worse
+  // than its start on the training and validation samples, so the richer type is never worse on training.
+  const int num_slices = static_cast<int>(o.slices.empty() ? FlsModel::DefaultSlices(o.type).size() : o.slices.size());
+  std::vector<FlsType> chain;
+  if (s->nested) {
+    for (FlsType t : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
+      chain.push_back(t);
+      if (t == o.type) break;
+    }
+  } else {
+    chain.push_back(o.type);
+  }
+  FlsModel model;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    IdentifyOptions stage = o;
+    stage.type = chain[k];
+    if (chain[k] != o.type) stage.slices.clear();
+    FlsModel embedded;
+    if (k > 0) embedded = Embed(model, chain[k], num_slices);
+    model = FitStage(d, stage, k > 0 ? &embedded : nullptr,
+                     k > 0 ? std::string(FlsTypeToString(chain[k - 1])) + " fit" : "grid", s);
+    if (chain[k] == FlsType::kT3 && k > 0) {
+      // New slice levels are not a continuation of the T2 solution (its cost is not the T2 cost), so the
+      // T3 stage also fits from the grid and keeps that fit when it is no worse than the nested result.
+      IdentifySummary grid = *s;
+      grid.stages.clear();
+      const FlsModel from_grid = FitStage(d, stage, nullptr, "grid", &grid);
+      IdentifySummary::Stage& st = s->stages.back();
+      const IdentifySummary::Stage& gs = grid.stages.back();
+      const IdentifySummary::Criterion nested_result = st.kept_start ? st.initial : st.fitted;
+      st.seconds += gs.seconds;
+      if (!gs.kept_start && NoWorse(gs.fitted, nested_result, o.keep_start_on_validation)) {
+        model = from_grid;
+        st.fitted = gs.fitted;
+        st.fitted_train_rmse = gs.fitted_train_rmse;
+        st.fitted_validation_rmse = gs.fitted_validation_rmse;
+        st.kept_start = false;
+        st.fitted_from = "grid";
+        s->solver = grid.solver;
+      }
+      s->solve_seconds = grid.solve_seconds;
+      s->initial_guess_seconds = grid.initial_guess_seconds;
+    }
+  }
+  // The summary's initial guess is the last stage's start (the embedded simpler fit when nested).
+  const IdentifySummary::Stage& last = s->stages.back();
+  s->initial_train_rmse = last.initial_train_rmse;
+  s->initial_validation_rmse = last.initial_validation_rmse;
+  s->kept_initial_guess = last.kept_start;
+
+  // (5) Errors of the returned model.
+  const Errors e = MeasureModel(model, d);
   s->train_rmse = e.train.Value();
   s->validation_rmse = e.validation.Value();
   s->train_truth_rmse = e.train_truth.Value();
   s->validation_truth_rmse = e.validation_truth.Value();
   s->zero_denominators = e.zero_denominators;
+  // Baselines, fitted on the same training samples.
+  auto baseline = [&](const std::string& name, int parameters, const auto& predict) {
+    Errors b;
+    for (int k = 0; k < d.NumSamples(); ++k) {
+      const double y = predict(&d.x[static_cast<size_t>(k * d.NumInputs())]);
+      const bool val = d.validation[static_cast<size_t>(k)] != 0;
+      (val ? b.validation : b.train).Add(y - d.y[static_cast<size_t>(k)]);
+      if (d.HasTruth() && val) b.validation_truth.Add(y - d.truth[static_cast<size_t>(k)]);
+    }
+    s->baselines.push_back({name, parameters, b.train.Value(), b.validation.Value(), b.validation_truth.Value()});
+  };
+  const double mean = MeanBaseline(d);
+  baseline("mean", 1, [mean](const double*) { return mean; });
+  if (o.baseline_degree >= 0) {
+    const PolynomialBaseline poly = FitPolynomialBaseline(d, o.baseline_degree, o.baseline_ridge);
+    baseline("polynomial degree " + std::to_string(o.baseline_degree) + " (" + std::to_string(poly.NumTerms()) +
+                 " terms, ridge " + Num(o.baseline_ridge) + ")",
+             poly.NumTerms(), [&poly](const double* x) { return poly.Evaluate(x); });
+  }
   // The window simulation integrates z3' = FLS + z2*u1: meaningful only in the plant frame.
-  s->validation_z3_rmse = o.frame == IdentFrame::kPlant ? ValidationZ3Rmse(pv, shape, cons, d, o) : std::nan("");
+  if (o.frame == IdentFrame::kPlant) {
+    FlsParameterVector pv(model);
+    std::vector<double> shape(static_cast<size_t>(pv.ShapeSize())), cons(static_cast<size_t>(pv.ConsequentSize()));
+    pv.FromModel(model, shape.data(), cons.data());
+    s->validation_z3_rmse = Z3WindowRmse(pv, shape, cons, d, o, true);
+  } else {
+    s->validation_z3_rmse = std::nan("");
+  }
   s->total_seconds = Seconds(start);
-  return pv.ToModel(shape.data(), cons.data());
+  return model;
 }
 
 std::string IdentifySummary::BriefReport() const {
@@ -462,6 +632,18 @@ std::string IdentifySummary::BriefReport() const {
   if (has_truth) {
     r += "  RMSE vs F_true  train " + Num(train_truth_rmse) + "  validation " + Num(validation_truth_rmse) +
          "  (initial guess " + Num(initial_validation_truth_rmse) + ")\n";
+  }
+  for (const Stage& st : stages) {
+    r += std::string("  stage ") + FlsTypeToString(st.type) + " from " + st.start + ": train " +
+         Num(st.initial_train_rmse) + " -> " + Num(st.fitted_train_rmse) + ", validation " +
+         Num(st.initial_validation_rmse) + " -> " + Num(st.fitted_validation_rmse) +
+         (st.fitted_from != st.start ? " (fitted from " + st.fitted_from + ")" : "") +
+         (st.kept_start ? " (fit worse: start kept)" : "") + "\n";
+  }
+  for (const Baseline& b : baselines) {
+    r += "  baseline " + b.name + ": RMSE vs y train " + Num(b.train_rmse) + "  validation " + Num(b.validation_rmse);
+    if (has_truth) r += "  (vs F_true validation " + Num(b.validation_truth_rmse) + ")";
+    r += "\n";
   }
   r += "  z3 over validation windows: RMSE " + Num(validation_z3_rmse);
   if (zero_denominators > 0) r += "\n  zero-denominator events: " + std::to_string(zero_denominators);
@@ -513,6 +695,28 @@ nlohmann::json IdentifySummary::ToJson() const {
                  {"jacobian_seconds", solver.jacobian_evaluation_time_in_seconds},
                  {"linear_solver_seconds", solver.linear_solver_time_in_seconds}};
   j["zero_denominators"] = zero_denominators;
+  j["nested"] = nested;
+  j["kept_initial_guess"] = kept_initial_guess;
+  j["stages"] = nlohmann::json::array();
+  for (const Stage& st : stages) {
+    j["stages"].push_back({{"type", FlsTypeToString(st.type)},
+                           {"start", st.start},
+                           {"fitted_from", st.fitted_from},
+                           {"initial_rmse", {{"train", NullableNumber(st.initial_train_rmse)},
+                                             {"validation", NullableNumber(st.initial_validation_rmse)}}},
+                           {"fitted_rmse", {{"train", NullableNumber(st.fitted_train_rmse)},
+                                            {"validation", NullableNumber(st.fitted_validation_rmse)}}},
+                           {"kept_start", st.kept_start}});
+  }
+  j["baselines"] = nlohmann::json::array();
+  for (const Baseline& b : baselines) {
+    j["baselines"].push_back({{"name", b.name},
+                              {"parameters", b.num_parameters},
+                              {"rmse", {{"train", NullableNumber(b.train_rmse)},
+                                        {"validation", NullableNumber(b.validation_rmse)},
+                                        {"validation_truth", has_truth ? NullableNumber(b.validation_truth_rmse)
+                                                                       : nlohmann::json(nullptr)}}}});
+  }
   j["seconds"] = {{"prepare", prepare_seconds}, {"initial_guess", initial_guess_seconds}, {"solve", solve_seconds},
                   {"total", total_seconds}};
   return j;

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "t3tune/core/csv_table.hpp"
@@ -47,7 +48,25 @@ struct DatasetOptions {
   bool IsValid(std::string* why) const;
 };
 
-// Throws std::invalid_argument when !options.IsValid.
+// The unknown part of a chained-form robot, z3' = F(z) + z2 u1 + d(t) (+ w): any F and d, for synthetic
+// robots other than the built-in plants.
+struct RobotDynamics {
+  std::function<double(const double* z)> F;  // z = (z1, z2, z3)
+  std::function<double(double t)> d;
+};
+
+// Throws std::invalid_argument when !options.IsValid. The first form uses options.function and
+// options.disturbance; the second ignores them and integrates `dynamics`.
 CsvTable GenerateDataset(const DatasetOptions& options);
+CsvTable GenerateDataset(const DatasetOptions& options, const RobotDynamics& dynamics);
+
+// Synthetic robots with F of other shapes than the case study's (d = 0), for tests, benchmarks and
+// selection studies:
+//   "smooth":     sin(z1) + 0.5 z2^2 - 0.3 z1 z2 + 0.5 tanh(z3)
+//   "saturation": 2 clamp(1.5 z1 + z3, -1, 1) + 0.5 z2        (a hard saturation)
+//   "product":    z1 z2 z3 + 0.5 z1                           (a product term)
+// Throws std::invalid_argument for another name.
+RobotDynamics SyntheticRobot(const std::string& name);
+constexpr const char* kSyntheticRobots[] = {"smooth", "saturation", "product"};
 
 }  // namespace t3tune

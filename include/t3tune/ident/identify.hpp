@@ -75,6 +75,16 @@ struct IdentifyOptions {
   // let Ceres search only the MF shapes; otherwise (or when false) the joint problem over all parameters.
   bool variable_projection = true;
   bool fit_shape = true;             // false: MFs stay at the initial grid, only consequents are fitted
+  // T2 and T3: fit the simpler types first and start from them (T1 -> T2 -> T3, see FitIdentData).
+  bool nested = true;
+  double nested_lower_ratio = 0.9;
+  // A stage returns its start when its fit is worse on training, and also (when true) when it is worse on
+  // the validation samples. Cross-validation sets false, so a held-out fold never decides anything.
+  bool keep_start_on_validation = true;
+  // Baselines reported beside the fit (baseline_models.hpp): a ridge polynomial of this total degree in the
+  // inputs (-1: none) and the mean predictor.
+  int baseline_degree = 3;
+  double baseline_ridge = 1e-6;  // nested T2: wl / wu at the start of the fit (in (0, 1))
   double upper_width_factor = 1.5;   // initial wu / centre spacing (> 0)
   double lower_width_factor = 1.0;   // initial wl / centre spacing, T2/T3 (0 < . <= upper_width_factor)
   FlsRegularisation regularisation;
@@ -109,6 +119,35 @@ struct IdentifySummary {
   // on the validation runs (the output-error view of the same model; comparable across methods).
   double validation_z3_rmse = 0.0;
   long long zero_denominators = 0;  // evaluator events over the final RMSE evaluation
+  // One entry per Levenberg-Marquardt fit (nested: t1, t2, t3 in order). A stage returns its start instead
+  // of its fit when the fit is worse on the training or on the validation samples (kept_start).
+  // What the keep-the-better rule compares: RMSE of the FLS against y (equation error) or of z3 over the
+  // shooting windows against the measured z3 (output error), on the training and the validation samples.
+  struct Criterion {
+    double train = 0.0, validation = 0.0;
+    bool has_validation = false;
+  };
+  struct Stage {
+    FlsType type = FlsType::kT1;
+    std::string start;  // "grid" (least-squares initial guess) or "t1 fit" / "t2 fit" (nested)
+    // Where the fit started: `start`, or "grid" when a nested T3 fitted from the grid did no worse.
+    std::string fitted_from;
+    Criterion initial, fitted;
+    double initial_train_rmse = 0.0, initial_validation_rmse = 0.0;
+    double fitted_train_rmse = 0.0, fitted_validation_rmse = 0.0;
+    bool kept_start = false;
+    double seconds = 0.0;
+  };
+  std::vector<Stage> stages;
+  bool nested = false;
+  bool kept_initial_guess = false;  // the last stage returned its start
+  // Baselines on the same samples (RMSE vs y; vs F_true when present, else NaN).
+  struct Baseline {
+    std::string name;  // "mean", "polynomial degree 3 (35 terms)"
+    int num_parameters = 0;
+    double train_rmse = 0.0, validation_rmse = 0.0, validation_truth_rmse = 0.0;
+  };
+  std::vector<Baseline> baselines;
   double prepare_seconds = 0.0, initial_guess_seconds = 0.0, solve_seconds = 0.0, total_seconds = 0.0;
 
   std::string BriefReport() const;  // a few lines
@@ -123,7 +162,12 @@ IdentifyOptions CaseStudyIdentifyOptions(FlsType type);
 
 // Throws InputError when the options are invalid or the inputs do not fit the log.
 FlsModel Identify(const IdentLog& log, const IdentifyOptions& options, IdentifySummary* summary);
-// Steps (2)-(4) on prepared samples.
+// Steps (2)-(4) on prepared samples. With options.nested (the default) a T2 is fitted from the fitted T1
+// embedded as a T2 (wl = wu, wlow = wbar: the same output), a T3 from the fitted T2 embedded as a T3 with
+// all slices at level (1, 1) (the same output), refitted at its own slice levels. Every stage returns the
+// better of its fit and its start (no worse on training and on validation), so on the training samples
+// RMSE(T3) <= RMSE(T2) <= RMSE(T1), and the returned model is never worse on the validation samples than
+// the start of its last stage (summary->initial_*).
 FlsModel FitIdentData(const IdentData& data, const IdentifyOptions& options, IdentifySummary* summary);
 
 }  // namespace t3tune

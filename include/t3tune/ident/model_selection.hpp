@@ -1,0 +1,97 @@
+// Model selection by k-fold cross-validation on contiguous time blocks of a log: which FLS type, MF count
+// per input, regularisation weight and method predict held-out stretches of the log best.
+//
+//   SelectionOptions o;                 // t1,t2,t3 x 2,3,4,5 MFs x 1e-8,1e-4,1e-2 x equation, 5 folds
+//   o.base.inputs = {"z1", "z2", "z3"};
+//   SelectionResult r = SelectModel(data, o);       // throws InputError for bad input, before any fit
+//   WriteModelFile("model.json", r.model);          // the chosen candidate refitted on the whole log
+//   WriteTextFileAtomic("candidates.csv", r.TableCsv());
+//
+// Folds. The samples are cut into blocks of o.base.split.block_seconds (block b = floor((t - t_0) / block)),
+// the blocks are shuffled with o.seed and dealt to the folds in turn; fold f's fit trains on every other
+// fold and is scored on fold f (RMSE of the FLS against the target y over fold f's samples). Blocks, not
+// samples: neighbouring samples are correlated (the differentiator's window spans several), a shuffled
+// sample split would score interpolation between training neighbours.
+// Candidates. Every (type, MFs, regularisation, method); regularisation lambda sets the smoothing,
+// interaction and shape weights of FlsRegularisation to lambda (tie and ridge as in o.base). One nested fit
+// (T1 -> T2 -> T3, identify.hpp) per (MFs, regularisation, method, fold) scores all its types at once; its
+// stages keep their start only when the fit is worse on training (the held-out fold never decides
+// anything inside a fold's fit). Budget: o.max_fits caps the Levenberg-Marquardt fits (stages x folds);
+// the groups are run in increasing order of parameter count and a group that would exceed the budget is
+// skipped whole (its candidates are reported as not evaluated).
+// Choice: the lowest mean RMSE over the folds (ties: fewer parameters). The chosen candidate is then
+// refitted on the whole log with o.base (its split: validation blocks for the keep-the-better rule).
+// Threads: OpenMP over (group, fold) fits, each fit single-threaded; results are stored by index, so
+// the table and the model are the same bytes for any thread count (the seconds column differs).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "t3tune/fuzzy/fls_model.hpp"
+#include "t3tune/ident/ident_data.hpp"
+#include "t3tune/ident/identify.hpp"
+
+namespace t3tune {
+
+struct SelectionCandidate {
+  FlsType type = FlsType::kT1;
+  int mfs = 3;  // per input
+  double regularisation = 1e-8;
+  IdentMethod method = IdentMethod::kEquationError;
+  std::string Name() const;  // e.g. "t2 3mf reg=0.0001 equation"
+};
+
+struct SelectionOptions {
+  IdentifyOptions base;  // inputs, differentiator, split, iterations, ... of every fit
+  std::vector<FlsType> types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
+  std::vector<int> mfs = {2, 3, 4, 5};
+  std::vector<double> regularisations = {1e-8, 1e-4, 1e-2};
+  std::vector<IdentMethod> methods = {IdentMethod::kEquationError};
+  int folds = 5;            // >= 2
+  std::uint64_t seed = 1;   // block shuffle
+  long max_fits = 0;        // budget in Levenberg-Marquardt fits; 0: no limit
+  int num_threads = 1;
+  bool IsValid(std::string* why) const;
+};
+
+struct CandidateResult {
+  SelectionCandidate candidate;
+  int num_parameters = 0;
+  bool evaluated = false;           // false: skipped by the budget
+  std::vector<double> fold_rmse;    // RMSE vs y on each held-out fold
+  double mean_rmse = 0.0, std_rmse = 0.0;  // over the folds (std: sample standard deviation)
+  double seconds = 0.0;             // wall time of its stage over all folds
+};
+
+struct SelectionResult {
+  std::vector<CandidateResult> candidates;
+  int chosen = -1;                  // index into candidates
+  std::vector<int> fold_of_block;   // fold of each block (block = floor((t - t_0) / block_seconds))
+  long fits = 0;                    // Levenberg-Marquardt fits run
+  IdentifyOptions chosen_options;   // o.base with the chosen candidate's settings
+  FlsModel model;                   // the chosen candidate refitted on the whole log
+  IdentifySummary summary;          // of that fit
+  double seconds = 0.0;
+
+  // type,mfs,regularisation,method,parameters,evaluated,mean_rmse,std_rmse,fold_1..fold_k,chosen,seconds
+  std::string TableCsv() const;
+  nlohmann::json ToJson() const;
+  std::string BriefReport() const;
+};
+
+// The samples of each fold: fold_of_sample[k] in [0, folds). Throws InputError (one line naming
+// data.source) when the log has fewer blocks than folds, or when a fold has no excitation (a model input
+// constant over the fold's samples, or the target constant).
+std::vector<int> AssignFolds(const IdentData& data, const SelectionOptions& options, std::vector<int>* fold_of_block);
+
+// Throws InputError for invalid options or data (checked before any fit).
+SelectionResult SelectModel(const IdentData& data, const SelectionOptions& options);
+
+// o.base with the candidate's type, MF count, regularisation and method.
+IdentifyOptions CandidateOptions(const IdentifyOptions& base, const SelectionCandidate& candidate);
+
+}  // namespace t3tune

@@ -1,0 +1,241 @@
+// Model selection by cross-validation on time blocks (model_selection.hpp).
+// - The fold RMSEs against an independent recomputation (folds built by hand, evaluator on the held-out
+//   blocks), and the fold assignment's balance.
+// - Generalisation on a committed case-study log: every candidate is refitted on the whole log and scored
+//   against F_true on a fresh log of the same plant (another seed): the chosen candidate's fresh RMSE is
+//   within 10 % of the best candidate's. (The chosen one has the lowest cross-validation RMSE by
+//   construction; this asks whether that choice holds on data the selection never saw.)
+// - Determinism: the candidate table (without its seconds column) and the model are the same bytes with 1
+//   and 2 threads.
+// - Bad input, through the program: a log with fewer blocks than folds, a fold with no excitation: one
+//   line naming the log, exit 2, no file written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/ident/dataset_generator.hpp"
+#include "t3tune/ident/ident_log.hpp"
+#include "t3tune/ident/model_selection.hpp"
+#include "t3tune/io/model_file.hpp"
+
+namespace t3tune {
+namespace {
+
+IdentLog RobotLog(const char* robot, std::uint64_t seed, int experiments) {
+  DatasetOptions g;
+  g.num_experiments = experiments;
+  g.process_noise_variance = 0.01;
+  g.seed = seed;
+  return ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot(robot))),
+                       std::string(robot) + " seed " + std::to_string(seed));
+}
+
+// RMSE of the model against F_true over every sample of `fresh`.
+double TruthRmse(const FlsModel& m, const IdentData& fresh) {
+  FlsEvaluator eval(m);
+  double sum = 0.0;
+  for (int k = 0; k < fresh.NumSamples(); ++k) {
+    const double e = eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
+    sum += e * e;
+  }
+  return std::sqrt(sum / fresh.NumSamples());
+}
+
+SelectionOptions SmallGrid() {
+  SelectionOptions o;
+  o.types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
+  o.mfs = {2, 3};
+  o.regularisations = {1e-8, 1e-2};
+  o.folds = 4;
+  o.base.max_iterations = 10;
+  return o;
+}
+
+// Returns the chosen candidate's fresh RMSE over the best fresh RMSE among the candidates.
+double FreshRatio(const IdentLog& log, const IdentLog& fresh_log, const SelectionOptions& o, std::string* line) {
+  const IdentData d = PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split);
+  const IdentData fresh = PrepareIdentData(fresh_log, o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult r = SelectModel(d, o);
+  double best = 1e300, chosen = 0.0;
+  std::string best_name;
+  for (size_t i = 0; i < r.candidates.size(); ++i) {
+    IdentifySummary s;
+    const FlsModel m = FitIdentData(d, CandidateOptions(o.base, r.candidates[i].candidate), &s);
+    const double rmse = TruthRmse(m, fresh);
+    if (rmse < best) {
+      best = rmse;
+      best_name = r.candidates[i].candidate.Name();
+    }
+    if (static_cast<int>(i) == r.chosen) chosen = rmse;
+  }
+  // The chosen candidate's refit is SelectModel's final fit: the same model.
+  EXPECT_EQ(TruthRmse(r.model, fresh), chosen) << log.source;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-22s chosen %-26s fresh %.4f | best %-26s %.4f", log.source.c_str(),
+                r.candidates[static_cast<size_t>(r.chosen)].candidate.Name().c_str(), chosen, best_name.c_str(), best);
+  *line = buf;
+  return chosen / best;
+}
+
+// The cross-validation numbers recomputed here from the fold assignment: each fold's training set built
+// by hand, the richest type fitted by FitIdentData and scored by the evaluator on the held-out blocks.
+TEST(IdentSelection, FoldRmsesMatchAnIndependentRecomputation) {
+  SelectionOptions o = SmallGrid();
+  o.types = {FlsType::kT1, FlsType::kT3};
+  o.mfs = {2};
+  const IdentLog log = RobotLog("saturation", 2, 12);
+  const IdentData d = PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult r = SelectModel(d, o);
+  // Blocks of 0.5 s: each in one fold, folds differing by at most one block in size.
+  std::vector<int> blocks_per_fold(static_cast<size_t>(o.folds), 0);
+  for (int f : r.fold_of_block) ++blocks_per_fold[static_cast<size_t>(f)];
+  const auto [lo, hi] = std::minmax_element(blocks_per_fold.begin(), blocks_per_fold.end());
+  EXPECT_GE(*lo, 1);
+  EXPECT_LE(*hi - *lo, 1);
+  for (const CandidateResult& c : r.candidates) {
+    if (c.candidate.type != FlsType::kT3) continue;
+    ASSERT_EQ(c.fold_rmse.size(), static_cast<size_t>(o.folds));
+    for (int f = 0; f < o.folds; ++f) {
+      IdentData fold = d;
+      std::vector<long> seen;
+      for (int k = 0; k < d.NumSamples(); ++k) {
+        const long b = static_cast<long>(std::floor((d.t[static_cast<size_t>(k)] - d.t.front()) / 0.5));
+        if (seen.empty() || seen.back() != b) seen.push_back(b);
+        fold.validation[static_cast<size_t>(k)] = r.fold_of_block[seen.size() - 1] == f;
+      }
+      for (IdentData::Run& run : fold.runs) run.validation = fold.validation[static_cast<size_t>(run.begin)] != 0;
+      IdentifyOptions fit = CandidateOptions(o.base, c.candidate);
+      fit.keep_start_on_validation = false;
+      IdentifySummary s;
+      FlsEvaluator eval(FitIdentData(fold, fit, &s));
+      double sum = 0.0;
+      int count = 0;
+      for (int k = 0; k < d.NumSamples(); ++k) {
+        if (!fold.validation[static_cast<size_t>(k)]) continue;
+        const double e = eval.Evaluate(&d.x[static_cast<size_t>(k * d.NumInputs())]) - d.y[static_cast<size_t>(k)];
+        sum += e * e;
+        ++count;
+      }
+      EXPECT_NEAR(c.fold_rmse[static_cast<size_t>(f)], std::sqrt(sum / count), 1e-12) << c.candidate.Name() << " fold " << f;
+    }
+  }
+  // The choice is the lowest mean.
+  for (const CandidateResult& c : r.candidates) EXPECT_GE(c.mean_rmse, r.candidates[static_cast<size_t>(r.chosen)].mean_rmse);
+}
+
+// Whether the choice holds on data the selection never saw: every candidate refitted on the whole committed
+// log and scored against F_true on a fresh log of the same plant. (On 600-sample logs of the synthetic
+// robots this does not hold to 10 %: bench/ident_bench.cpp prints that study.)
+TEST(IdentSelection, CaseStudyLogChoiceGeneralises) {
+  SelectionOptions o = SmallGrid();
+  o.base.inputs = {"z1", "z2", "z3", "t"};
+  const IdentLog log = ReadIdentLog(std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv");
+  // Fresh data of the same plant and noise: the generator's case study with another seed (the committed
+  // log is seed 1, datasets/README.md).
+  DatasetOptions g;
+  g.process_noise_variance = 0.05;
+  g.seed = 2;
+  const IdentLog fresh = ParseIdentLog(FormatCsv(GenerateDataset(g)), "case study seed 2");
+  std::string line;
+  const double ratio = FreshRatio(log, fresh, o, &line);
+  std::printf("%s\n", line.c_str());
+  EXPECT_LE(ratio, 1.10) << line;
+}
+
+std::string WithoutLastColumn(const std::string& csv) {
+  std::string out;
+  size_t begin = 0;
+  while (begin < csv.size()) {
+    const size_t end = csv.find('\n', begin);
+    const std::string row = csv.substr(begin, end - begin);
+    out += row.substr(0, row.rfind(',')) + "\n";
+    begin = end + 1;
+  }
+  return out;
+}
+
+TEST(IdentSelection, SameBytesForOneAndTwoThreads) {
+  SelectionOptions o = SmallGrid();
+  o.mfs = {2, 3};
+  o.types = {FlsType::kT1, FlsType::kT3};
+  o.folds = 3;
+  o.seed = 9;
+  const IdentLog log = RobotLog("product", 3, 10);
+  const IdentData d = PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult one = SelectModel(d, o);
+  o.num_threads = 2;
+  const SelectionResult two = SelectModel(d, o);
+  EXPECT_EQ(WithoutLastColumn(one.TableCsv()), WithoutLastColumn(two.TableCsv()));
+  EXPECT_EQ(ModelToJson(one.model).dump(), ModelToJson(two.model).dump());
+  EXPECT_EQ(one.fold_of_block, two.fold_of_block);
+  // Another seed deals the blocks differently.
+  o.seed = 10;
+  const SelectionResult other = SelectModel(d, o);
+  EXPECT_NE(one.fold_of_block, other.fold_of_block);
+}
+
+TEST(IdentSelection, BudgetSkipsWholeGroupsInParameterOrder) {
+  SelectionOptions o = SmallGrid();
+  o.types = {FlsType::kT1};
+  o.mfs = {3, 2};
+  o.regularisations = {1e-2};
+  o.folds = 3;
+  o.max_fits = 3;  // one group: 3 folds x 1 stage
+  const IdentData d = PrepareIdentData(RobotLog("smooth", 1, 10), o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult r = SelectModel(d, o);
+  ASSERT_EQ(r.candidates.size(), 2u);
+  EXPECT_EQ(r.fits, 3);
+  EXPECT_FALSE(r.candidates[0].evaluated);  // 3 MFs: more parameters, over the budget
+  EXPECT_TRUE(r.candidates[1].evaluated);
+  EXPECT_EQ(r.chosen, 1);
+  EXPECT_EQ(r.candidates[1].fold_rmse.size(), 3u);
+}
+
+int RunTool(const std::string& args, const std::string& out_path) {
+  const int raw = std::system((std::string(T3TUNE_BINARY) + " " + args + " >" + out_path + " 2>&1").c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// 40 rows over 1 s: two blocks of 0.5 s; z1 stops moving in the second.
+std::string TwoBlockLog() {
+  std::string s = "t,z1,z2,z3,u1,u2\n";
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.025 * k;
+    const double z1 = t < 0.5 ? std::sin(10.0 * t) : 0.25;
+    char row[160];
+    std::snprintf(row, sizeof row, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", t, z1, std::cos(7.0 * t), std::sin(3.0 * t) + t * t,
+                  std::cos(5.0 * t), std::sin(2.0 * t));
+    s += row;
+  }
+  return s;
+}
+
+TEST(IdentSelection, BadFoldsAreOneLineAndExitTwo) {
+  const std::string dir = ::testing::TempDir() + "ident_selection/";
+  const std::string log = dir + "two_blocks.csv", model = dir + "m.json", out = dir + "stdout.txt";
+  WriteFileAtomic(log, TwoBlockLog());
+  std::remove(model.c_str());
+  const std::string base = "identify --data " + log + " --out " + model + " --select --select-mfs 2 --block 0.5";
+  EXPECT_EQ(RunTool(base + " --folds 5", out), 2);
+  std::string printed = ReadFileToString(out);
+  EXPECT_EQ(printed, "t3tune: error: " + log + ": the log has 2 blocks of 0.5 s with samples; 5 folds need at least as many "
+                     "(use fewer folds or shorter blocks)\n");
+  EXPECT_EQ(RunTool(base + " --folds 2 --seed 1", out), 2);
+  printed = ReadFileToString(out);
+  EXPECT_NE(printed.find(log + ": selection fold "), std::string::npos) << printed;
+  EXPECT_NE(printed.find("has no excitation: model input 'z1' is constant over it (0.25)"), std::string::npos) << printed;
+  EXPECT_EQ(std::count(printed.begin(), printed.end(), '\n'), 1) << printed;
+  EXPECT_FALSE(std::ifstream(model).good());
+}
+
+}  // namespace
+}  // namespace t3tune
