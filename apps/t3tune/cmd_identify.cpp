@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "workflows/figure.hpp"
 #include "t3tune/ident/ident_log.hpp"
@@ -36,6 +37,8 @@ struct IdentifyCommandOptions {
   SelectionOptions selection;
   std::vector<std::string> select_types = {"t1", "t2", "t3"}, select_methods = {"equation"};
   std::string table_path, plot_path;
+  // --bootstrap N (-1: off)
+  BootstrapOptions bootstrap{-1};
 };
 
 // Mean cross-validation RMSE against the parameter count, one series per type (and the chosen one).
@@ -77,6 +80,13 @@ void RunSelect(IdentifyCommandOptions& o, const IdentLog& log) {
   }
   std::string why;
   if (!o.selection.IsValid(&why)) throw InputError("identify --select: " + why);
+  if (o.identify.choose_half_window) {
+    const DifferentiatorWindowChoice choice =
+        ChooseDifferentiatorWindow(log, o.identify.differentiator.degree, {3, 4, 6, 8, 12, 16}, o.identify.frame);
+    o.identify.differentiator.half_window_steps = choice.chosen;
+    o.selection.base.differentiator.half_window_steps = choice.chosen;
+    std::printf("differentiator half-window %g median steps (chosen by GCV)\n", choice.chosen);
+  }
   const IdentData data = PrepareIdentData(log, o.identify.inputs, o.identify.differentiator, o.identify.split,
                                           o.identify.frame);
   AssignFolds(data, o.selection, nullptr);  // bad folds fail here, before any fit and any file
@@ -115,7 +125,22 @@ void RunIdentify(IdentifyCommandOptions o) {
   o.identify.mfs = o.mfs;
   std::string why;
   if (!o.identify.IsValid(&why)) throw InputError("identify: " + why);
+  const bool bootstrap = o.bootstrap.num_models != -1;
+  if (bootstrap) {
+    o.bootstrap.num_threads = o.identify.num_threads;
+    if (!o.bootstrap.IsValid(&why)) throw InputError("--bootstrap: " + why);
+    if (o.select) throw InputError("--bootstrap and --select: run the selection first, then bootstrap its choice");
+  }
   const IdentLog log = ReadIdentLog(o.data_path);
+  if (bootstrap) {
+    const IdentData data = PrepareIdentData(log, o.identify.inputs, o.identify.differentiator, o.identify.split,
+                                            o.identify.frame);
+    const BootstrapResult r = BootstrapEnsemble(data, o.identify, o.bootstrap);
+    WriteBootstrapEnsemble(o.out_path, r);
+    std::printf("bootstrap: %d models on resamples of %d blocks (seed %llu); index %s\n", o.bootstrap.num_models,
+                r.num_blocks, static_cast<unsigned long long>(r.seed), o.out_path.c_str());
+    return;
+  }
   if (o.select) {
     RunSelect(o, log);
     return;
@@ -212,6 +237,13 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--plot", o->plot_path, "Selection: candidate plot PNG (default OUT.candidates.png)");
   cmd->add_option("--block", o->identify.split.block_seconds, "Time block length [s] of the split and the folds")
       ->capture_default_str();
+  cmd->add_option("--bootstrap", o->bootstrap.num_models,
+                  "Identify N models on bootstrap resamples of the log's time blocks; --out is then the ensemble "
+                  "index (models written beside it as OUT_STEM.model_NNN.json)");
+  cmd->add_option("--bootstrap-seed", o->bootstrap.seed, "Bootstrap: seed of the block draws")->capture_default_str();
+  cmd->add_flag("--auto-window", o->identify.choose_half_window,
+                "Choose the differentiator half-window from the data (generalised cross-validation of the smoothed "
+                "z3 over 3, 4, 6, 8, 12, 16 median steps; replaces --half-window)");
   cmd->add_flag("--full", o->full, "Print Ceres' full report");
   cmd->add_flag("--progress", o->identify.progress, "Print Ceres' iterations");
   cmd->callback([o] { RunIdentify(*o); });

@@ -1,5 +1,6 @@
 #include "t3tune/ident/ident_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "t3tune/core/atomic_file.hpp"
@@ -54,6 +55,40 @@ void IdentData::Finalise() {
     }
   }
   if (num_segments == 0) num_segments = 1;
+}
+
+DifferentiatorWindowChoice ChooseDifferentiatorWindow(const IdentLog& log, int degree,
+                                                      const std::vector<double>& candidates, IdentFrame frame) {
+  if (candidates.empty()) throw InputError(log.source + ": no differentiator half-window candidates");
+  const std::vector<double>& t = log.Time();
+  const std::vector<double>& x = log.Column(frame == IdentFrame::kError ? "e3" : "z3");
+  DifferentiatorWindowChoice c;
+  c.candidates = candidates;
+  for (double h : candidates) {
+    SmoothingDifferentiatorOptions o;
+    o.degree = degree;
+    o.half_window_steps = h;
+    std::string why;
+    if (!o.IsValid(&why)) throw InputError(log.source + ": " + why);
+    double residual = 0.0, leverage = 0.0;
+    long count = 0;
+    for (const IdentSegment& seg : log.segments) {
+      if (seg.NumRows() < degree + 2) continue;
+      const size_t b = static_cast<size_t>(seg.begin);
+      const SmoothedSignal s = SmoothDifferentiate(&t[b], &x[b], seg.NumRows(), log.median_step, o);
+      for (int k = 0; k < seg.NumRows(); ++k) {
+        const double r = x[b + static_cast<size_t>(k)] - s.value[static_cast<size_t>(k)];
+        residual += r * r;
+        leverage += s.leverage[static_cast<size_t>(k)];
+        ++count;
+      }
+    }
+    if (count == 0) throw InputError(log.source + ": no segment long enough to differentiate");
+    const double denominator = 1.0 - leverage / static_cast<double>(count);
+    c.gcv.push_back(residual / static_cast<double>(count) / (denominator * denominator));
+  }
+  c.chosen = candidates[static_cast<size_t>(std::min_element(c.gcv.begin(), c.gcv.end()) - c.gcv.begin())];
+  return c;
 }
 
 IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& inputs,

@@ -283,9 +283,16 @@ FlsModel Identify(const IdentLog& log, const IdentifyOptions& o, IdentifySummary
   const Clock::time_point start = Clock::now();
   std::string why;
   if (!o.IsValid(&why)) throw InputError(log.source + ": " + why);
-  const IdentData data = PrepareIdentData(log, o.inputs, o.differentiator, o.split, o.frame);
+  IdentifyOptions used = o;
+  DifferentiatorWindowChoice choice;
+  if (o.choose_half_window) {
+    choice = ChooseDifferentiatorWindow(log, o.differentiator.degree, {3, 4, 6, 8, 12, 16}, o.frame);
+    used.differentiator.half_window_steps = choice.chosen;
+  }
+  const IdentData data = PrepareIdentData(log, used.inputs, used.differentiator, used.split, used.frame);
   const double prepare = Seconds(start);
-  FlsModel model = FitIdentData(data, o, summary);
+  FlsModel model = FitIdentData(data, used, summary);
+  summary->window_choice = choice;
   summary->prepare_seconds = prepare;
   summary->total_seconds = Seconds(start);
   return model;
@@ -523,6 +530,7 @@ FlsModel FitIdentData(const IdentData& d, const IdentifyOptions& o, IdentifySumm
   s->num_segments = d.num_segments;
   s->has_truth = d.HasTruth();
   s->nested = o.nested && o.type != FlsType::kT1;
+  s->half_window_steps = o.differentiator.half_window_steps;
 
   // Nesting: T1 from the grid, T2 from the T1 fit, T3 from the T2 fit; each stage returns a model no worse
   // than its start on the training and validation samples, so the richer type is never worse on training.
@@ -645,7 +653,15 @@ std::string IdentifySummary::BriefReport() const {
     if (has_truth) r += "  (vs F_true validation " + Num(b.validation_truth_rmse) + ")";
     r += "\n";
   }
-  r += "  z3 over validation windows: RMSE " + Num(validation_z3_rmse);
+  r += "  differentiator half-window " + Num(half_window_steps) + " median steps";
+  if (!window_choice.candidates.empty()) {
+    r += " (chosen by GCV of";
+    for (size_t k = 0; k < window_choice.candidates.size(); ++k) {
+      r += " " + Num(window_choice.candidates[k]) + ":" + Num(window_choice.gcv[k], 3);
+    }
+    r += ")";
+  }
+  r += "\n  z3 over validation windows: RMSE " + Num(validation_z3_rmse);
   if (zero_denominators > 0) r += "\n  zero-denominator events: " + std::to_string(zero_denominators);
   return r;
 }
@@ -707,6 +723,11 @@ nlohmann::json IdentifySummary::ToJson() const {
                            {"fitted_rmse", {{"train", NullableNumber(st.fitted_train_rmse)},
                                             {"validation", NullableNumber(st.fitted_validation_rmse)}}},
                            {"kept_start", st.kept_start}});
+  }
+  j["differentiator"] = {{"half_window_steps", half_window_steps}};
+  if (!window_choice.candidates.empty()) {
+    j["differentiator"]["candidates"] = window_choice.candidates;
+    j["differentiator"]["gcv"] = window_choice.gcv;
   }
   j["baselines"] = nlohmann::json::array();
   for (const Baseline& b : baselines) {

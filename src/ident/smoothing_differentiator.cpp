@@ -38,6 +38,7 @@ SmoothedSignal SmoothDifferentiate(const double* t, const double* x, int n, doub
   SmoothedSignal out;
   out.value.resize(static_cast<size_t>(n));
   out.derivative.resize(static_cast<size_t>(n));
+  out.leverage.resize(static_cast<size_t>(n));
   Eigen::MatrixXd normal(p + 1, p + 1);
   Eigen::VectorXd rhs(p + 1), powers(p + 1);
   int lo = 0, hi = 0;  // window [lo, hi)
@@ -65,7 +66,10 @@ SmoothedSignal SmoothDifferentiate(const double* t, const double* x, int n, doub
       normal.noalias() += powers * powers.transpose();
       rhs.noalias() += powers * x[j];
     }
-    const Eigen::VectorXd coef = normal.ldlt().solve(rhs);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt = normal.ldlt();
+    const Eigen::VectorXd coef = ldlt.solve(rhs);
+    // Sample k's own row is (1, 0, ..., 0): its weight in its smoothed value is (normal^-1)_00.
+    out.leverage[static_cast<size_t>(k)] = ldlt.solve(Eigen::VectorXd::Unit(p + 1, 0))[0];
     out.value[static_cast<size_t>(k)] = coef[0];
     out.derivative[static_cast<size_t>(k)] = coef[1] / h;
   }

@@ -56,6 +56,20 @@ struct IdentData {
   void Finalise();
 };
 
+// The differentiator's half-window chosen from the data: generalised cross-validation of the smoothed
+// differentiated state (z3; e3 in the error frame) over every segment,
+//   GCV(h) = mean_k (x_k - value_k)^2 / (1 - mean_k leverage_k)^2,
+// the candidate with the lowest GCV wins. GCV targets the smoothed value; the derivative's best window is
+// somewhat wider, so this errs on the side of less smoothing.
+struct DifferentiatorWindowChoice {
+  std::vector<double> candidates;  // half-windows in median steps
+  std::vector<double> gcv;         // per candidate (units of the state squared)
+  double chosen = 0.0;
+};
+DifferentiatorWindowChoice ChooseDifferentiatorWindow(const IdentLog& log, int degree,
+                                                      const std::vector<double>& candidates = {3, 4, 6, 8, 12, 16},
+                                                      IdentFrame frame = IdentFrame::kPlant);
+
 // Throws InputError (naming the log's file and header line) for unknown or forbidden inputs.
 IdentData PrepareIdentData(const IdentLog& log, const std::vector<std::string>& inputs,
                            const SmoothingDifferentiatorOptions& differentiator, const IdentSplitOptions& split,

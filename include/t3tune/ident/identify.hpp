@@ -83,6 +83,9 @@ struct IdentifyOptions {
   bool keep_start_on_validation = true;
   // Baselines reported beside the fit (baseline_models.hpp): a ridge polynomial of this total degree in the
   // inputs (-1: none) and the mean predictor.
+  // Identify(log, ...): choose differentiator.half_window_steps from the data (ChooseDifferentiatorWindow,
+  // ident_data.hpp) instead of using the given one.
+  bool choose_half_window = false;
   int baseline_degree = 3;
   double baseline_ridge = 1e-6;  // nested T2: wl / wu at the start of the fit (in (0, 1))
   double upper_width_factor = 1.5;   // initial wu / centre spacing (> 0)
@@ -148,6 +151,8 @@ struct IdentifySummary {
     double train_rmse = 0.0, validation_rmse = 0.0, validation_truth_rmse = 0.0;
   };
   std::vector<Baseline> baselines;
+  double half_window_steps = 0.0;            // the differentiator's half-window used
+  DifferentiatorWindowChoice window_choice;  // when chosen from the data (empty candidates otherwise)
   double prepare_seconds = 0.0, initial_guess_seconds = 0.0, solve_seconds = 0.0, total_seconds = 0.0;
 
   std::string BriefReport() const;  // a few lines

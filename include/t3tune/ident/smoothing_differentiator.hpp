@@ -26,6 +26,7 @@ struct SmoothingDifferentiatorOptions {
 
 struct SmoothedSignal {
   std::vector<double> value, derivative;
+  std::vector<double> leverage;  // weight of x[k] in value[k] (the smoother's hat-matrix diagonal)
 };
 
 // t strictly increasing, n >= degree + 1 samples. Throws std::invalid_argument on misuse.
