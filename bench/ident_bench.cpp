@@ -9,6 +9,15 @@
 // default) and "joint" (all 80 parameters). Options as identify's defaults, function tolerance 1e-3.
 //
 //   build-*/bench/ident_bench [--threads N]
+//
+// Selection mode: wall time of SelectModel (3 types x 4 MF counts {2, 3, 4, 5} x 3 regularisations
+// {1e-8, 1e-4, 1e-2} x 5 folds, equation error, `--max-iterations` per fit, default 10) on a 6 000-sample
+// log of the "smooth" synthetic robot and on a committed log (`--log`, default the case study's
+// variance-0.05 log), with 1 and 2 threads in the same run (same table bytes asserted), then a 20-model
+// bootstrap ensemble of the chosen candidate with 1 and 2 threads; also each candidate refitted on the whole
+// synthetic log and scored against F_true on a fresh log of the same robot, beside the chosen one.
+//
+//   build-*/bench/ident_bench --selection [--log datasets/case_study_var0.05.csv] [--max-iterations 10]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -19,7 +28,11 @@
 #include <string>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
+#include "t3tune/ident/bootstrap_ensemble.hpp"
+#include "t3tune/ident/dataset_generator.hpp"
 #include "t3tune/ident/gaussian_sampler.hpp"
+#include "t3tune/ident/ident_log.hpp"
+#include "t3tune/ident/model_selection.hpp"
 #include "t3tune/ident/ident_data.hpp"
 #include "t3tune/ident/identify.hpp"
 
@@ -100,7 +113,107 @@ Row Fit(const t3tune::IdentData& d, bool projection, t3tune::IdentDerivatives de
 
 }  // namespace
 
+double WallSeconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+std::string WithoutLastColumn(const std::string& csv) {
+  std::string out;
+  for (size_t begin = 0; begin < csv.size();) {
+    const size_t end = csv.find('\n', begin);
+    const std::string row = csv.substr(begin, end - begin);
+    out += row.substr(0, row.rfind(',')) + "\n";
+    begin = end + 1;
+  }
+  return out;
+}
+
+double TruthRmse(const FlsModel& m, const t3tune::IdentData& fresh) {
+  t3tune::FlsEvaluator eval(m);
+  double sum = 0.0;
+  for (int k = 0; k < fresh.NumSamples(); ++k) {
+    const double e = eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
+    sum += e * e;
+  }
+  return std::sqrt(sum / fresh.NumSamples());
+}
+
+int SelectionBench(const std::string& log_path, int max_iterations) {
+  using namespace t3tune;
+  DatasetOptions g;
+  g.num_experiments = 120;  // 120 x 0.5 s, ~50 rows each: ~6 000 samples
+  g.process_noise_variance = 0.01;
+  g.seed = 1;
+  const IdentLog synthetic = ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot("smooth"))), "smooth robot");
+  g.seed = 2;
+  const IdentLog fresh_log = ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot("smooth"))), "smooth fresh");
+  const IdentLog committed = ReadIdentLog(log_path);
+  SelectionOptions o;
+  o.base.max_iterations = max_iterations;
+  std::printf("ident_bench --selection: %zu types x %zu MF counts x %zu regularisations x %d folds, %d iterations per fit\n",
+              o.types.size(), o.mfs.size(), o.regularisations.size(), o.folds, max_iterations);
+  SelectionResult chosen_on_synthetic;
+  for (const IdentLog* log : {&synthetic, &committed}) {
+    const IdentData d = PrepareIdentData(*log, o.base.inputs, o.base.differentiator, o.base.split);
+    std::string table[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      o.num_threads = threads;
+      const auto start = std::chrono::steady_clock::now();
+      const SelectionResult r = SelectModel(d, o);
+      const double wall = WallSeconds(start);
+      table[threads - 1] = WithoutLastColumn(r.TableCsv());
+      std::printf("  %-40s %5d samples, %d thread(s): %7.2f s wall (%ld fits), chosen %s (CV RMSE %.4f)\n",
+                  log->source.c_str(), d.NumSamples(), threads, wall, r.fits,
+                  r.candidates[static_cast<size_t>(r.chosen)].candidate.Name().c_str(),
+                  r.candidates[static_cast<size_t>(r.chosen)].mean_rmse);
+      if (log == &synthetic) chosen_on_synthetic = r;
+    }
+    std::printf("  tables for 1 and 2 threads %s\n", table[0] == table[1] ? "identical" : "DIFFER");
+  }
+  // The choice on fresh data: every candidate refitted on the whole synthetic log, scored against F_true.
+  const IdentData d = PrepareIdentData(synthetic, o.base.inputs, o.base.differentiator, o.base.split);
+  const IdentData fresh = PrepareIdentData(fresh_log, o.base.inputs, o.base.differentiator, o.base.split);
+  double best = 1e300, chosen = 0.0;
+  std::string best_name;
+  for (size_t i = 0; i < chosen_on_synthetic.candidates.size(); ++i) {
+    IdentifySummary s;
+    const SelectionCandidate& c = chosen_on_synthetic.candidates[i].candidate;
+    const double rmse = TruthRmse(FitIdentData(d, CandidateOptions(o.base, c), &s), fresh);
+    if (rmse < best) {
+      best = rmse;
+      best_name = c.Name();
+    }
+    if (static_cast<int>(i) == chosen_on_synthetic.chosen) chosen = rmse;
+  }
+  std::printf("  fresh-log RMSE vs F_true: chosen %.4f, best candidate %s %.4f (ratio %.3f)\n", chosen,
+              best_name.c_str(), best, chosen / best);
+  // Bootstrap of the chosen candidate.
+  BootstrapOptions b;
+  b.num_models = 20;
+  IdentifyOptions fit = chosen_on_synthetic.chosen_options;
+  for (int threads = 1; threads <= 2; ++threads) {
+    b.num_threads = threads;
+    const auto start = std::chrono::steady_clock::now();
+    const BootstrapResult r = BootstrapEnsemble(d, fit, b);
+    std::printf("  bootstrap 20 x %s on %d samples, %d thread(s): %7.2f s wall\n",
+                chosen_on_synthetic.candidates[static_cast<size_t>(chosen_on_synthetic.chosen)].candidate.Name().c_str(),
+                d.NumSamples(), threads, WallSeconds(start));
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--selection") == 0) {
+      std::string log = std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv";
+      int iterations = 10;
+      for (int k = a + 1; k + 1 < argc; k += 2) {
+        if (std::strcmp(argv[k], "--log") == 0) log = argv[k + 1];
+        if (std::strcmp(argv[k], "--max-iterations") == 0) iterations = std::atoi(argv[k + 1]);
+      }
+      return SelectionBench(log, iterations);
+    }
+  }
   int threads = 1;
   for (int a = 1; a + 1 < argc; ++a) {
     if (std::strcmp(argv[a], "--threads") == 0) threads = std::atoi(argv[a + 1]);
