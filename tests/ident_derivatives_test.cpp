@@ -31,6 +31,7 @@ IdentData BenchData(int count) {
 
 IdentifyOptions BenchOptions(bool projection) {
   IdentifyOptions o;
+  o.type = FlsType::kT3;
   o.inputs = {"x1", "x2"};
   o.mfs = {5};
   o.variable_projection = projection;

@@ -237,5 +237,33 @@ TEST(IdentSelection, BadFoldsAreOneLineAndExitTwo) {
   EXPECT_FALSE(std::ifstream(model).good());
 }
 
+TEST(IdentSelection, CommandWritesModelTablePlotAndReport) {
+  const std::string dir = ::testing::TempDir() + "ident_selection_cli/";
+  const std::string log = dir + "log.csv", model = dir + "m.json", out = dir + "stdout.txt";
+  DatasetOptions g;
+  g.num_experiments = 10;
+  g.seed = 6;
+  WriteFileAtomic(log, FormatCsv(GenerateDataset(g, SyntheticRobot("smooth"))));
+  ASSERT_EQ(RunTool("identify --data " + log + " --out " + model +
+                        " --select --select-types t1,t2 --select-mfs 2,3 --select-regularisations 1e-8,1e-2 --folds 3"
+                        " --max-iterations 5 --threads 2",
+                    out),
+            0)
+      << ReadFileToString(out);
+  const FlsModel m = ReadModelFile(model);
+  const std::string table = ReadFileToString(model + ".candidates.csv");
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "type,mfs,regularisation,method,parameters,evaluated,mean_rmse,std_rmse,fold_1,fold_2,fold_3,chosen,seconds");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 1 + 2 * 2 * 2);
+  EXPECT_EQ(std::count(table.begin(), table.end(), ','), 12 * 9);  // 13 columns in every row
+  const std::string printed = ReadFileToString(out);
+  EXPECT_NE(printed.find("chosen: "), std::string::npos) << printed;
+  EXPECT_TRUE(std::ifstream(model + ".report.json").good());
+  if (printed.find("gnuplot not found") == std::string::npos) {
+    EXPECT_TRUE(std::ifstream(model + ".candidates.png").good());
+  }
+  EXPECT_TRUE(m.type == FlsType::kT1 || m.type == FlsType::kT2);
+}
+
 }  // namespace
 }  // namespace t3tune

@@ -27,7 +27,7 @@ namespace {
 
 struct IdentifyCommandOptions {
   IdentifyOptions identify;
-  std::string data_path, out_path, report_path, type = "t3", method = "equation", frame = "plant", loss = "none",
+  std::string data_path, out_path, report_path, type = "t1", method = "equation", frame = "plant", loss = "none",
               derivatives = "analytic";
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};

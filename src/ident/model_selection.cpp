@@ -182,7 +182,8 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
     }
   }
   std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.parameters < b.parameters; });
-  const long fits_per_group = static_cast<long>(o.folds) * (StageOf(richest) + 1);
+  // Stages of the nested chain, plus the T3 stage's second fit from the grid (identify.hpp).
+  const long fits_per_group = static_cast<long>(o.folds) * (StageOf(richest) + 1 + (richest == FlsType::kT3 ? 1 : 0));
   for (Group& g : groups) {
     if (o.max_fits == 0 || r.fits + fits_per_group <= o.max_fits) {
       g.run = true;

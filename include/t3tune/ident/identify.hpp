@@ -1,7 +1,7 @@
 // Identification of a T1/T2/T3 FLS model of F + d from a log (SPEC section 6), fitted with Ceres.
 //
 //   IdentLog log = ReadIdentLog("robot.csv");
-//   IdentifyOptions o;                      // T3, inputs z1,z2,z3, 3 MFs each, equation error
+//   IdentifyOptions o;                      // T1, inputs z1,z2,z3, 3 MFs each, equation error
 //   o.inputs = {"z1", "z2", "z3", "t"};
 //   o.mfs = {3, 4, 3, 4};
 //   std::string why;
@@ -56,7 +56,8 @@ const char* IdentDerivativesToString(IdentDerivatives d);  // "analytic", "autom
 bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d);
 
 struct IdentifyOptions {
-  FlsType type = FlsType::kT3;
+  // T1 and 3 MFs: what cross-validated selection picks on most of the logs measured (docs/identification.md).
+  FlsType type = FlsType::kT1;
   std::vector<std::string> inputs = {"z1", "z2", "z3"};  // log column names (t allowed, F_true not)
   std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
   std::vector<FlsSlice> slices;      // empty: the SPEC defaults of the type

@@ -16,7 +16,8 @@
 // interaction and shape weights of FlsRegularisation to lambda (tie and ridge as in o.base). One nested fit
 // (T1 -> T2 -> T3, identify.hpp) per (MFs, regularisation, method, fold) scores all its types at once; its
 // stages keep their start only when the fit is worse on training (the held-out fold never decides
-// anything inside a fold's fit). Budget: o.max_fits caps the Levenberg-Marquardt fits (stages x folds);
+// anything inside a fold's fit). Budget: o.max_fits caps the Levenberg-Marquardt fits (per fold: one per
+// stage, two for a T3 stage, which also fits from the grid);
 // the groups are run in increasing order of parameter count and a group that would exceed the budget is
 // skipped whole (its candidates are reported as not evaluated).
 // Choice: the lowest mean RMSE over the folds (ties: fewer parameters). The chosen candidate is then
