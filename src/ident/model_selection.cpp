@@ -12,7 +12,6 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
-#include "t3tune/ident/fls_parameter_vector.hpp"
 
 namespace t3tune {
 namespace {
