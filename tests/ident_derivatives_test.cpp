@@ -31,6 +31,7 @@ IdentData BenchData(int count) {
 
 IdentifyOptions BenchOptions(bool projection) {
   IdentifyOptions o;
+  o.type = FlsType::kT3;
   o.inputs = {"x1", "x2"};
   o.mfs = {5};
   o.variable_projection = projection;
@@ -40,6 +41,7 @@ IdentifyOptions BenchOptions(bool projection) {
   o.lower_width_factor = 0.9;
   o.split.validation_every = 0;
   o.max_iterations = 4;
+  o.nested = false;  // one Levenberg-Marquardt fit: the steps compared are its steps
   return o;
 }
 

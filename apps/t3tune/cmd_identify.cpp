@@ -1,6 +1,10 @@
 // t3tune identify --data LOG.csv --out M.json [--type t1|t2|t3] [--inputs z1,z2,z3] [--mfs N[,N...]]
 //                 [--method equation|output] [--derivatives analytic|automatic|numeric] [--threads N]
 //                 [--report R.json]
+//                 [--select [--select-types t1,t2,t3] [--select-mfs 2,3,4,5] [--select-regularisations ...]
+//                  [--select-methods equation,output] [--folds 5] [--seed 1] [--max-fits N] [--table T.csv]
+//                  [--plot P.png]]
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -8,6 +12,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/ident/bootstrap_ensemble.hpp"
+#include "t3tune/ident/model_selection.hpp"
+#include "workflows/figure.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -22,11 +30,103 @@ struct IdentifyCommandOptions {
   IdentifyChoices choices;
   std::string data_path, out_path, report_path;
   bool full = false;
+  // --select
+  bool select = false;
+  SelectionOptions selection;
+  std::vector<std::string> select_types = {"t1", "t2", "t3"}, select_methods = {"equation"};
+  std::string table_path, plot_path;
+  // --bootstrap N (-1: off)
+  BootstrapOptions bootstrap{-1};
 };
 
-void RunIdentify(const IdentifyCommandOptions& o) {
-  const IdentifyOptions options = o.choices.Resolve();
+// Mean cross-validation RMSE against the parameter count, one series per type (and the chosen one).
+void PlotCandidates(const std::string& path, const SelectionResult& r) {
+  FigurePanel p{"cross-validation RMSE of every candidate (mean over folds)", "parameters", "RMSE vs y", {}};
+  p.log_y = true;
+  for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
+    FigureSeries s{FlsTypeToString(type), {}, {}};
+    s.points = true;
+    for (const CandidateResult& c : r.candidates) {
+      if (c.evaluated && c.candidate.type == type && std::isfinite(c.mean_rmse)) {
+        s.x.push_back(c.num_parameters);
+        s.y.push_back(c.mean_rmse);
+      }
+    }
+    if (!s.x.empty()) p.series.push_back(s);
+  }
+  const CandidateResult& c = r.candidates[static_cast<size_t>(r.chosen)];
+  FigureSeries chosen{"chosen: " + c.candidate.Name(), {static_cast<double>(c.num_parameters)}, {c.mean_rmse}};
+  chosen.points = true;
+  p.series.push_back(chosen);
+  WritePngFigure(path, {p});
+}
+
+void RunSelect(IdentifyCommandOptions& o, IdentifyOptions identify, const IdentLog& log) {
+  o.selection.base = identify;
+  o.selection.num_threads = identify.num_threads;
+  o.selection.types.clear();
+  for (const std::string& t : o.select_types) {
+    FlsType type;
+    if (!StringToFlsType(t, &type)) throw InputError("--select-types: expected t1, t2 or t3, got '" + t + "'");
+    o.selection.types.push_back(type);
+  }
+  o.selection.methods.clear();
+  for (const std::string& m : o.select_methods) {
+    IdentMethod method;
+    if (!StringToIdentMethod(m, &method)) throw InputError("--select-methods: expected equation or output, got '" + m + "'");
+    o.selection.methods.push_back(method);
+  }
+  std::string why;
+  if (!o.selection.IsValid(&why)) throw InputError("identify --select: " + why);
+  if (identify.choose_half_window) {
+    const DifferentiatorWindowChoice choice =
+        ChooseDifferentiatorWindow(log, identify.differentiator.degree, {3, 4, 6, 8, 12, 16}, identify.frame);
+    identify.differentiator.half_window_steps = choice.chosen;
+    o.selection.base.differentiator.half_window_steps = choice.chosen;
+    std::printf("differentiator half-window %g median steps (chosen by GCV)\n", choice.chosen);
+  }
+  const IdentData data = PrepareIdentData(log, identify.inputs, identify.differentiator, identify.split,
+                                          identify.frame);
+  AssignFolds(data, o.selection, nullptr);  // bad folds fail here, before any fit and any file
+  const std::string table = o.table_path.empty() ? o.out_path + ".candidates.csv" : o.table_path;
+  const std::string plot = o.plot_path.empty() ? o.out_path + ".candidates.png" : o.plot_path;
+  const SelectionResult r = SelectModel(data, o.selection);
+  WriteModelFile(o.out_path, r.model);
+  WriteFileAtomic(table, r.TableCsv());
+  const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
+  nlohmann::json report = r.ToJson();
+  report["model"] = o.out_path;
+  report["table"] = table;
+  WriteJsonFileAtomic(report_path, report);
+  const bool plotted = GnuplotAvailable();
+  if (plotted) PlotCandidates(plot, r);
+  std::printf("%s\n", r.BriefReport().c_str());
+  std::printf("  model: %s\n  candidates: %s\n  plot: %s\n  report: %s\n", o.out_path.c_str(), table.c_str(),
+              plotted ? plot.c_str() : "(gnuplot not found: no plot)", report_path.c_str());
+}
+
+void RunIdentify(IdentifyCommandOptions o) {
+  IdentifyOptions options = o.choices.Resolve();
+  std::string why;
+  const bool bootstrap = o.bootstrap.num_models != -1;
+  if (bootstrap) {
+    o.bootstrap.num_threads = options.num_threads;
+    if (!o.bootstrap.IsValid(&why)) throw InputError("--bootstrap: " + why);
+    if (o.select) throw InputError("--bootstrap and --select: run the selection first, then bootstrap its choice");
+  }
   const IdentLog log = o.choices.ReadLog(o.data_path);
+  if (bootstrap) {
+    const IdentData data = PrepareIdentData(log, options.inputs, options.differentiator, options.split, options.frame);
+    const BootstrapResult r = BootstrapEnsemble(data, options, o.bootstrap);
+    WriteBootstrapEnsemble(o.out_path, r);
+    std::printf("bootstrap: %d models on resamples of %d blocks (seed %llu); index %s\n", o.bootstrap.num_models,
+                r.num_blocks, static_cast<unsigned long long>(r.seed), o.out_path.c_str());
+    return;
+  }
+  if (o.select) {
+    RunSelect(o, options, log);
+    return;
+  }
   IdentifySummary summary;
   const FlsModel model = Identify(log, options, &summary);
   WriteModelFile(o.out_path, model);
@@ -102,6 +202,35 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--half-window", o->choices.identify.differentiator.half_window_steps,
                   "Differentiator half-window, in median sampling steps")
       ->capture_default_str();
+  cmd->add_flag("--select", o->select,
+                "Choose type, MFs, regularisation and method by k-fold cross-validation on time blocks, then "
+                "refit the choice on the whole log (--type, --mfs, --method and the regularisation flags are "
+                "replaced by the candidates)");
+  cmd->add_option("--select-types", o->select_types, "Selection: FLS types")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-mfs", o->selection.mfs, "Selection: MFs per input")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-regularisations", o->selection.regularisations,
+                  "Selection: weights lambda (smoothing = interaction = shape prior = lambda)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--select-methods", o->select_methods, "Selection: equation, output")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--folds", o->selection.folds, "Selection: folds (of whole time blocks)")->capture_default_str();
+  cmd->add_option("--seed", o->selection.seed, "Selection: seed of the block shuffle")->capture_default_str();
+  cmd->add_option("--max-fits", o->selection.max_fits,
+                  "Selection: budget in Levenberg-Marquardt fits (stages x folds; 0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--table", o->table_path, "Selection: candidate table CSV (default OUT.candidates.csv)");
+  cmd->add_option("--plot", o->plot_path, "Selection: candidate plot PNG (default OUT.candidates.png)");
+  cmd->add_option("--block", o->choices.identify.split.block_seconds, "Time block length [s] of the split and the folds")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap", o->bootstrap.num_models,
+                  "Identify N models on bootstrap resamples of the log's time blocks; --out is then the ensemble "
+                  "index (models written beside it as OUT_STEM.model_NNN.json)");
+  cmd->add_option("--bootstrap-seed", o->bootstrap.seed, "Bootstrap: seed of the block draws")->capture_default_str();
+  cmd->add_flag("--auto-window", o->choices.identify.choose_half_window,
+                "Choose the differentiator half-window from the data (generalised cross-validation of the smoothed "
+                "z3 over 3, 4, 6, 8, 12, 16 median steps; replaces --half-window)");
   cmd->add_flag("--full", o->full, "Print Ceres' full report");
   cmd->add_flag("--progress", o->choices.identify.progress, "Print Ceres' iterations");
   cmd->callback([o] { RunIdentify(*o); });

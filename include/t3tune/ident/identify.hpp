@@ -1,7 +1,7 @@
 // Identification of a T1/T2/T3 FLS model of F + d from a log (docs/formats.md#log-csv), fitted with Ceres.
 //
 //   IdentLog log = ReadIdentLog("robot.csv");
-//   IdentifyOptions o;                      // T3, inputs z1,z2,z3, 3 MFs each, equation error
+//   IdentifyOptions o;                      // T1, inputs z1,z2,z3, 3 MFs each, equation error
 //   o.inputs = {"z1", "z2", "z3", "t"};
 //   o.mfs = {3, 4, 3, 4};
 //   std::string why;
@@ -56,7 +56,8 @@ const char* IdentDerivativesToString(IdentDerivatives d);  // "analytic", "autom
 bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d);
 
 struct IdentifyOptions {
-  FlsType type = FlsType::kT3;
+  // T1 and 3 MFs: what cross-validated selection picks on most of the logs measured (docs/identification.md).
+  FlsType type = FlsType::kT1;
   std::vector<std::string> inputs = {"z1", "z2", "z3"};  // log column names (t allowed, F_true not)
   std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
   std::vector<FlsSlice> slices;      // empty: the default slices of the type (docs/definitions.md)
@@ -75,6 +76,19 @@ struct IdentifyOptions {
   // let Ceres search only the MF shapes; otherwise (or when false) the joint problem over all parameters.
   bool variable_projection = true;
   bool fit_shape = true;             // false: MFs stay at the initial grid, only consequents are fitted
+  // T2 and T3: fit the simpler types first and start from them (T1 -> T2 -> T3, see FitIdentData).
+  bool nested = true;
+  double nested_lower_ratio = 0.9;
+  // A stage returns its start when its fit is worse on training, and also (when true) when it is worse on
+  // the validation samples. Cross-validation sets false, so a held-out fold never decides anything.
+  bool keep_start_on_validation = true;
+  // Baselines reported beside the fit (baseline_models.hpp): a ridge polynomial of this total degree in the
+  // inputs (-1: none) and the mean predictor.
+  // Identify(log, ...): choose differentiator.half_window_steps from the data (ChooseDifferentiatorWindow,
+  // ident_data.hpp) instead of using the given one.
+  bool choose_half_window = false;
+  int baseline_degree = 3;
+  double baseline_ridge = 1e-6;  // nested T2: wl / wu at the start of the fit (in (0, 1))
   double upper_width_factor = 1.5;   // initial wu / centre spacing (> 0)
   double lower_width_factor = 1.0;   // initial wl / centre spacing, T2/T3 (0 < . <= upper_width_factor)
   FlsRegularisation regularisation;
@@ -109,6 +123,37 @@ struct IdentifySummary {
   // on the validation runs (the output-error view of the same model; comparable across methods).
   double validation_z3_rmse = 0.0;
   long long zero_denominators = 0;  // evaluator events over the final RMSE evaluation
+  // One entry per Levenberg-Marquardt fit (nested: t1, t2, t3 in order). A stage returns its start instead
+  // of its fit when the fit is worse on the training or on the validation samples (kept_start).
+  // What the keep-the-better rule compares: RMSE of the FLS against y (equation error) or of z3 over the
+  // shooting windows against the measured z3 (output error), on the training and the validation samples.
+  struct Criterion {
+    double train = 0.0, validation = 0.0;
+    bool has_validation = false;
+  };
+  struct Stage {
+    FlsType type = FlsType::kT1;
+    std::string start;  // "grid" (least-squares initial guess) or "t1 fit" / "t2 fit" (nested)
+    // Where the fit started: `start`, or "grid" when a nested T3 fitted from the grid did no worse.
+    std::string fitted_from;
+    Criterion initial, fitted;
+    double initial_train_rmse = 0.0, initial_validation_rmse = 0.0;
+    double fitted_train_rmse = 0.0, fitted_validation_rmse = 0.0;
+    bool kept_start = false;
+    double seconds = 0.0;
+  };
+  std::vector<Stage> stages;
+  bool nested = false;
+  bool kept_initial_guess = false;  // the last stage returned its start
+  // Baselines on the same samples (RMSE vs y; vs F_true when present, else NaN).
+  struct Baseline {
+    std::string name;  // "mean", "polynomial degree 3 (35 terms)"
+    int num_parameters = 0;
+    double train_rmse = 0.0, validation_rmse = 0.0, validation_truth_rmse = 0.0;
+  };
+  std::vector<Baseline> baselines;
+  double half_window_steps = 0.0;            // the differentiator's half-window used
+  DifferentiatorWindowChoice window_choice;  // when chosen from the data (empty candidates otherwise)
   double prepare_seconds = 0.0, initial_guess_seconds = 0.0, solve_seconds = 0.0, total_seconds = 0.0;
 
   std::string BriefReport() const;  // a few lines
@@ -123,7 +168,12 @@ IdentifyOptions CaseStudyIdentifyOptions(FlsType type);
 
 // Throws InputError when the options are invalid or the inputs do not fit the log.
 FlsModel Identify(const IdentLog& log, const IdentifyOptions& options, IdentifySummary* summary);
-// Steps (2)-(4) on prepared samples.
+// Steps (2)-(4) on prepared samples. With options.nested (the default) a T2 is fitted from the fitted T1
+// embedded as a T2 (wl = wu, wlow = wbar: the same output), a T3 from the fitted T2 embedded as a T3 with
+// all slices at level (1, 1) (the same output), refitted at its own slice levels. Every stage returns the
+// better of its fit and its start (no worse on training and on validation), so on the training samples
+// RMSE(T3) <= RMSE(T2) <= RMSE(T1), and the returned model is never worse on the validation samples than
+// the start of its last stage (summary->initial_*).
 FlsModel FitIdentData(const IdentData& data, const IdentifyOptions& options, IdentifySummary* summary);
 
 }  // namespace t3tune
