@@ -336,7 +336,7 @@ std::vector<std::string> Export(py::object params, py::object preset, py::object
 void BindWorkflows(py::module_& m) {
   const IdentifyOptions d;  // the defaults, shared with the command line
   m.def("identify", &Identify, py::arg("data"), py::arg("columns") = py::none(), py::kw_only(),
-        py::arg("type") = "t3", py::arg("inputs") = std::vector<std::string>{"z1", "z2", "z3"},
+        py::arg("type") = "t1", py::arg("inputs") = std::vector<std::string>{"z1", "z2", "z3"},
         py::arg("mfs") = std::vector<int>{3}, py::arg("method") = "equation", py::arg("frame") = "plant",
         py::arg("loss") = "none", py::arg("loss_scale") = d.loss_scale, py::arg("threads") = d.num_threads,
         py::arg("derivatives") = "analytic", py::arg("joint") = false, py::arg("max_iterations") = d.max_iterations,

@@ -40,7 +40,7 @@ def save_model(model: Model, path: PathLike) -> None: ...
 def evaluate(model: Model, x: Union[Sequence[float], FloatArray], regressor: bool = False) -> Any: ...
 
 def identify(data: Union[PathLike, Mapping[str, Any], FloatArray], columns: Optional[Sequence[str]] = None, *,
-             type: str = "t3", inputs: Sequence[str] = ("z1", "z2", "z3"), mfs: Sequence[int] = (3,),
+             type: str = "t1", inputs: Sequence[str] = ("z1", "z2", "z3"), mfs: Sequence[int] = (3,),
              method: str = "equation", frame: str = "plant", loss: str = "none", loss_scale: float = ...,
              threads: int = ..., derivatives: str = "analytic", joint: bool = False, max_iterations: int = ...,
              window: int = ..., smoothing: float = ..., interaction: float = ..., shape_prior: float = ...,
