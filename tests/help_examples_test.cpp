@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kCommands = {"run",    "eval",   "compare", "plot",   "generate-log",
-                                            "identify", "simulate", "replay", "tune", "export"};
+                                            "identify", "simulate", "replay", "tune", "export", "validate"};
 
 std::string Capture(const std::string& cmd) {
   std::string out;

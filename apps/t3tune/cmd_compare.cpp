@@ -84,7 +84,7 @@ void AddCompareCommand(CLI::App& app) {
       "compare", "The paper's Table 2: T1/T2/T3 each identified from one log, x noise intensities x seeds");
   cmd->footer(
       "Examples:\n"
-      "  t3tune compare --out runs/quick --seeds 3 --horizon 2 --process-intensities 0,0.1 --measurement-intensities 0\n"
+      "  t3tune compare --out runs/quick --seeds 3 --horizon 3 --process-intensities 0,0.1 --measurement-intensities 0\n"
       "The full experiment: `t3tune compare --out runs/compare --seeds 20 --gains common,tuned`.\n"
       "Each type is identified on its own from the same log (generated, or --log) with the same options.\n"
       "Noise is an intensity (PSD): process q [unit^2/s] held per Ts with variance q/Ts on z3', measurement\n"

@@ -7,64 +7,6 @@
 #include "t3tune/core/input_error.hpp"
 
 namespace t3tune {
-namespace {
-
-// A name table per enum keeps ToString and StringTo in one place.
-template <typename E, size_t N>
-const char* NameOf(const std::pair<E, const char*> (&table)[N], E value) {
-  for (const auto& entry : table) {
-    if (entry.first == value) return entry.second;
-  }
-  return "unknown";
-}
-
-template <typename E, size_t N>
-bool ValueOf(const std::pair<E, const char*> (&table)[N], const std::string& name, E* value) {
-  for (const auto& entry : table) {
-    if (name == entry.second) {
-      *value = entry.first;
-      return true;
-    }
-  }
-  return false;
-}
-
-const std::pair<ControllerPreset, const char*> kPresetNames[] = {{ControllerPreset::kPaper, "paper"},
-                                                                  {ControllerPreset::kDefault, "default"}};
-const std::pair<ControllerSignal, const char*> kSignalNames[] = {
-    {ControllerSignal::kE1, "e1"},         {ControllerSignal::kE2, "e2"},
-    {ControllerSignal::kE3, "e3"},         {ControllerSignal::kZ1, "z1"},
-    {ControllerSignal::kZ2, "z2"},         {ControllerSignal::kZ3, "z3"},
-    {ControllerSignal::kSigma1, "sigma1"}, {ControllerSignal::kSigma1Dot, "sigma1_dot"}};
-const std::pair<EstimatorTarget, const char*> kTargetNames[] = {{EstimatorTarget::kErrorDynamics, "error_dynamics"},
-                                                                 {EstimatorTarget::kPlant, "plant"}};
-const std::pair<AdaptationSignal, const char*> kAdaptationNames[] = {
-    {AdaptationSignal::kSlidingVariable, "sliding_variable"},
-    {AdaptationSignal::kPredictionError, "prediction_error"},
-    {AdaptationSignal::kTrackingError, "tracking_error"}};
-const std::pair<OptimalInputs, const char*> kOptimalNames[] = {{OptimalInputs::kBoth, "both"},
-                                                                {OptimalInputs::kU1, "u1"}};
-const std::pair<CompensatorChannel, const char*> kChannelNames[] = {{CompensatorChannel::kU1, "u1"},
-                                                                     {CompensatorChannel::kU2, "u2"}};
-const std::pair<SigmaDotSource, const char*> kSigmaDotNames[] = {{SigmaDotSource::kFiltered, "filtered"},
-                                                                  {SigmaDotSource::kModel, "model"}};
-
-}  // namespace
-
-const char* ControllerPresetToString(ControllerPreset p) { return NameOf(kPresetNames, p); }
-bool StringToControllerPreset(const std::string& n, ControllerPreset* p) { return ValueOf(kPresetNames, n, p); }
-const char* ControllerSignalToString(ControllerSignal s) { return NameOf(kSignalNames, s); }
-bool StringToControllerSignal(const std::string& n, ControllerSignal* s) { return ValueOf(kSignalNames, n, s); }
-const char* EstimatorTargetToString(EstimatorTarget t) { return NameOf(kTargetNames, t); }
-bool StringToEstimatorTarget(const std::string& n, EstimatorTarget* t) { return ValueOf(kTargetNames, n, t); }
-const char* AdaptationSignalToString(AdaptationSignal s) { return NameOf(kAdaptationNames, s); }
-bool StringToAdaptationSignal(const std::string& n, AdaptationSignal* s) { return ValueOf(kAdaptationNames, n, s); }
-const char* OptimalInputsToString(OptimalInputs o) { return NameOf(kOptimalNames, o); }
-bool StringToOptimalInputs(const std::string& n, OptimalInputs* o) { return ValueOf(kOptimalNames, n, o); }
-const char* CompensatorChannelToString(CompensatorChannel c) { return NameOf(kChannelNames, c); }
-bool StringToCompensatorChannel(const std::string& n, CompensatorChannel* c) { return ValueOf(kChannelNames, n, c); }
-const char* SigmaDotSourceToString(SigmaDotSource s) { return NameOf(kSigmaDotNames, s); }
-bool StringToSigmaDotSource(const std::string& n, SigmaDotSource* s) { return ValueOf(kSigmaDotNames, n, s); }
 
 EstimatorModel::EstimatorModel() : EstimatorModel(DefaultEstimatorModel()) {}
 
@@ -75,7 +17,7 @@ EstimatorModel::EstimatorModel(const FlsModel& m) : model(m), layout(m), flat(m)
     ControllerSignal s;
     if (!StringToControllerSignal(in.name, &s)) {
       throw InputError("estimator model: input '" + in.name +
-                       "' is not a controller signal (e1, e2, e3, z1, z2, z3, sigma1, sigma1_dot)");
+                       "' is not a controller signal (" + ControllerSignalNames() + ")");
     }
     inputs.push_back(s);
   }

@@ -6,15 +6,6 @@
 
 namespace t3tune {
 
-const char* CPrecisionToString(CPrecision p) { return p == CPrecision::kFloat ? "float" : "double"; }
-
-bool StringToCPrecision(const std::string& name, CPrecision* p) {
-  if (name == "double") *p = CPrecision::kDouble;
-  else if (name == "float") *p = CPrecision::kFloat;
-  else return false;
-  return true;
-}
-
 bool IsCIdentifier(const std::string& s) {
   if (s.empty() || s.size() > 40 || s.compare(0, 2, "__") == 0) return false;
   for (size_t i = 0; i < s.size(); ++i) {

@@ -6,23 +6,6 @@
 
 namespace t3tune {
 
-const char* FlsTypeToString(FlsType type) {
-  switch (type) {
-    case FlsType::kT1: return "t1";
-    case FlsType::kT2: return "t2";
-    case FlsType::kT3: return "t3";
-  }
-  return "unknown";
-}
-
-bool StringToFlsType(const std::string& name, FlsType* type) {
-  if (name == "t1") *type = FlsType::kT1;
-  else if (name == "t2") *type = FlsType::kT2;
-  else if (name == "t3") *type = FlsType::kT3;
-  else return false;
-  return true;
-}
-
 int FlsModel::NumRules() const {
   if (inputs.empty()) return 0;
   int m = 1;

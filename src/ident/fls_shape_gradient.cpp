@@ -17,17 +17,6 @@ struct VectorBatchMath {
 
 }  // namespace
 
-const char* ShapeDerivativesToString(ShapeDerivatives d) {
-  return d == ShapeDerivatives::kAnalytic ? "analytic" : "jet";
-}
-
-bool StringToShapeDerivatives(const std::string& name, ShapeDerivatives* d) {
-  if (name == "analytic") *d = ShapeDerivatives::kAnalytic;
-  else if (name == "jet") *d = ShapeDerivatives::kJet;
-  else return false;
-  return true;
-}
-
 FlsShapeGradient::FlsShapeGradient(const FlsParameterVector& pv)
     : pv_(pv), n_(pv.layout().NumInputs()), nr_(pv.layout().NumLevels()), tied_(pv.Tied()) {
   const FlsLayout& layout = pv.layout();

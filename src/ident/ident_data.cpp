@@ -9,15 +9,6 @@
 
 namespace t3tune {
 
-const char* IdentFrameToString(IdentFrame frame) { return frame == IdentFrame::kError ? "error" : "plant"; }
-
-bool StringToIdentFrame(const std::string& name, IdentFrame* frame) {
-  if (name == "plant") *frame = IdentFrame::kPlant;
-  else if (name == "error") *frame = IdentFrame::kError;
-  else return false;
-  return true;
-}
-
 bool IdentSplitOptions::IsValid(std::string* why) const {
   if (!(block_seconds > 0.0) || !std::isfinite(block_seconds)) {
     if (why != nullptr) *why = "IdentSplitOptions::block_seconds = " + FormatDouble(block_seconds) + "; must be > 0";

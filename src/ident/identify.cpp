@@ -155,53 +155,6 @@ nlohmann::json NullableNumber(double v) { return std::isfinite(v) ? nlohmann::js
 
 }  // namespace
 
-const char* IdentMethodToString(IdentMethod method) {
-  return method == IdentMethod::kEquationError ? "equation" : "output";
-}
-
-bool StringToIdentMethod(const std::string& name, IdentMethod* method) {
-  if (name == "equation") *method = IdentMethod::kEquationError;
-  else if (name == "output") *method = IdentMethod::kOutputError;
-  else return false;
-  return true;
-}
-
-const char* IdentDerivativesToString(IdentDerivatives d) {
-  switch (d) {
-    case IdentDerivatives::kAnalytic: return "analytic";
-    case IdentDerivatives::kAutomatic: return "automatic";
-    case IdentDerivatives::kNumeric: return "numeric";
-  }
-  return "unknown";
-}
-
-bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d) {
-  if (name == "analytic") *d = IdentDerivatives::kAnalytic;
-  else if (name == "automatic") *d = IdentDerivatives::kAutomatic;
-  else if (name == "numeric") *d = IdentDerivatives::kNumeric;
-  else return false;
-  return true;
-}
-
-const char* RobustLossToString(RobustLoss loss) {
-  switch (loss) {
-    case RobustLoss::kNone: return "none";
-    case RobustLoss::kHuber: return "huber";
-    case RobustLoss::kCauchy: return "cauchy";
-    case RobustLoss::kSoftL1: return "soft_l1";
-  }
-  return "unknown";
-}
-
-bool StringToRobustLoss(const std::string& name, RobustLoss* loss) {
-  if (name == "none") *loss = RobustLoss::kNone;
-  else if (name == "huber") *loss = RobustLoss::kHuber;
-  else if (name == "cauchy") *loss = RobustLoss::kCauchy;
-  else if (name == "soft_l1") *loss = RobustLoss::kSoftL1;
-  else return false;
-  return true;
-}
-
 std::vector<int> IdentifyOptions::MfsPerInput() const {
   if (mfs.size() == 1) return std::vector<int>(inputs.size(), mfs[0]);
   return mfs;

@@ -41,7 +41,7 @@ PlantFactory BuiltinFactory(PlantFunction function) {
         block.Fail("give the disturbance in the plant block or in scenario.disturbance, not both");
       }
       ForKey(block, "disturbance",
-             [&](const YamlNode& v) { plant.disturbance = v.Enum(&StringToDisturbance, "case_study, zero"); });
+             [&](const YamlNode& v) { plant.disturbance = v.Enum(&StringToDisturbance, DisturbanceNames()); });
     }
     return std::make_shared<BuiltinPlant>(plant);
   };

@@ -33,7 +33,7 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
   ScenarioContext context;
   context.base_dir = base_dir;
   ForKey(n, "disturbance", [&](const Node& c) {
-    context.builtin_disturbance = c.Enum(&StringToDisturbance, "case_study, zero");
+    context.builtin_disturbance = c.Enum(&StringToDisturbance, DisturbanceNames());
     context.disturbance_given = true;
   });
   const ScenarioRegistry& registry = ScenarioRegistry::Instance();
@@ -69,7 +69,7 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
   ForKey(n, "t_final", [&](const Node& c) { s->t_final = c.Positive(); });
   ForKey(n, "ts", [&](const Node& c) { s->ts = c.Positive(); });
   ForKey(n, "dt", [&](const Node& c) { s->dt = c.Positive(); });
-  ForKey(n, "integrator", [&](const Node& c) { s->integrator = c.Enum(&StringToIntegrator, "rk4, cvode"); });
+  ForKey(n, "integrator", [&](const Node& c) { s->integrator = c.Enum(&StringToIntegrator, IntegratorNames()); });
   ForKey(n, "cvode", [&](const Node& c) {
     c.CheckKeys({"rtol", "atol"});
     ForKey(c, "rtol", [&](const Node& v) { s->cvode_rtol = v.Positive(); });
@@ -100,7 +100,7 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
                "anti_windup", "sigma_dot_source", "adaptation_signal", "estimator_target", "estimator_type",
                "estimator_model", "u_max", "gains"});
   ControllerPreset preset = ControllerPreset::kDefault;
-  ForKey(n, "preset", [&](const Node& v) { preset = v.Enum(&StringToControllerPreset, "default, paper"); });
+  ForKey(n, "preset", [&](const Node& v) { preset = v.Enum(&StringToControllerPreset, ControllerPresetNames()); });
   if (preset_override != nullptr) preset = *preset_override;
   *c = MakeControllerConfig(preset);
   ForKey(n, "parts", [&](const Node& p) {
@@ -112,25 +112,25 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
     ForKey(p, "adaptation", [&](const Node& v) { c->parts.adaptation = v.Bool(); });
     ForKey(p, "saturation", [&](const Node& v) { c->parts.saturation = v.Bool(); });
   });
-  ForKey(n, "optimal_inputs", [&](const Node& v) { c->optimal_inputs = v.Enum(&StringToOptimalInputs, "both, u1"); });
+  ForKey(n, "optimal_inputs", [&](const Node& v) { c->optimal_inputs = v.Enum(&StringToOptimalInputs, OptimalInputsNames()); });
   ForKey(n, "compensator_channel",
-         [&](const Node& v) { c->compensator_channel = v.Enum(&StringToCompensatorChannel, "u1, u2"); });
+         [&](const Node& v) { c->compensator_channel = v.Enum(&StringToCompensatorChannel, CompensatorChannelNames()); });
   ForKey(n, "couple_u1", [&](const Node& v) { c->couple_u1 = v.Bool(); });
   ForKey(n, "compensator_zeta", [&](const Node& v) { c->compensator_zeta = v.Bool(); });
   ForKey(n, "anti_windup", [&](const Node& v) { c->anti_windup = v.Bool(); });
   ForKey(n, "sigma_dot_source",
-         [&](const Node& v) { c->sigma_dot_source = v.Enum(&StringToSigmaDotSource, "model, filtered"); });
+         [&](const Node& v) { c->sigma_dot_source = v.Enum(&StringToSigmaDotSource, SigmaDotSourceNames()); });
   ForKey(n, "adaptation_signal", [&](const Node& v) {
     c->adaptation_signal =
-        v.Enum(&StringToAdaptationSignal, "prediction_error, sliding_variable, tracking_error");
+        v.Enum(&StringToAdaptationSignal, AdaptationSignalNames());
   });
   ForKey(n, "estimator_target",
-         [&](const Node& v) { c->estimator_target = v.Enum(&StringToEstimatorTarget, "error_dynamics, plant"); });
+         [&](const Node& v) { c->estimator_target = v.Enum(&StringToEstimatorTarget, EstimatorTargetNames()); });
   if (n.node["estimator_type"] && n.node["estimator_model"]) {
     n.Fail("give estimator_type or estimator_model, not both");
   }
   ForKey(n, "estimator_type", [&](const Node& v) {
-    const FlsType type = v.Enum(&StringToFlsType, "t1, t2, t3");
+    const FlsType type = v.Enum(&StringToFlsType, FlsTypeNames());
     c->SetEstimatorModel(DefaultEstimatorModel(type));
   });
   ForKey(n, "estimator_model", [&](const Node& v) {

@@ -66,8 +66,6 @@ class BorrowedFuzzySmcController final : public Controller {
 
 }  // namespace
 
-const char* RolloutStatusToString(RolloutStatus s) { return s == RolloutStatus::kOk ? "ok" : "diverged"; }
-
 LoopWorkspace::LoopWorkspace() = default;
 LoopWorkspace::~LoopWorkspace() = default;
 

@@ -7,15 +7,6 @@
 
 namespace t3tune {
 
-const char* IntegratorToString(Integrator i) { return i == Integrator::kRk4 ? "rk4" : "cvode"; }
-
-bool StringToIntegrator(const std::string& name, Integrator* i) {
-  if (name == "rk4") *i = Integrator::kRk4;
-  else if (name == "cvode") *i = Integrator::kCvode;
-  else return false;
-  return true;
-}
-
 void Scenario::SetInitialState(const std::array<double, 3>& z0) {
   initial_is_state = true;
   for (int i = 0; i < 3; ++i) initial_state[i] = z0[i];

@@ -8,17 +8,6 @@
 
 namespace t3tune {
 
-const char* TuneAggregateToString(TuneAggregate aggregate) {
-  return aggregate == TuneAggregate::kMean ? "mean" : "quantile";
-}
-
-bool StringToTuneAggregate(const std::string& name, TuneAggregate* aggregate) {
-  if (name == "mean") *aggregate = TuneAggregate::kMean;
-  else if (name == "quantile") *aggregate = TuneAggregate::kQuantile;
-  else return false;
-  return true;
-}
-
 double PenalizedScenarioCost(const ScenarioOutcome& outcome, double penalty) {
   if (!outcome.diverged && std::isfinite(outcome.cost)) return std::min(outcome.cost, penalty);
   return DivergedCost(penalty, outcome.progress);

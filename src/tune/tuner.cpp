@@ -536,28 +536,6 @@ bool TuneOptions::IsValid(std::string* why) const {
   return true;
 }
 
-const char* TuneTerminationToString(TuneTermination t) {
-  switch (t) {
-    case TuneTermination::kConverged: return "converged";
-    case TuneTermination::kMaxEvaluations: return "max_evaluations";
-    case TuneTermination::kMaxWallTime: return "max_wall_time";
-    case TuneTermination::kInterrupted: return "interrupted";
-    case TuneTermination::kFailure: return "failure";
-  }
-  return "unknown";
-}
-
-bool StringToTuneTermination(const std::string& name, TuneTermination* t) {
-  for (TuneTermination c : {TuneTermination::kConverged, TuneTermination::kMaxEvaluations,
-                            TuneTermination::kMaxWallTime, TuneTermination::kInterrupted, TuneTermination::kFailure}) {
-    if (name == TuneTerminationToString(c)) {
-      *t = c;
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string TuneSummary::BriefReport() const {
   char buf[512];
   const double drop = initial.cost != 0.0 ? 100.0 * (initial.cost - best.cost) / std::fabs(initial.cost) : 0.0;

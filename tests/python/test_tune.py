@@ -9,14 +9,14 @@ import t3tune
 
 from conftest import DATA_DIR, cli_error_line, read_csv_columns
 
-SPEC = DATA_DIR / "specs" / "short.yaml"
+SHORT_SPEC = DATA_DIR / "specs" / "short.yaml"
 BUDGET = 8
 
 
 def test_tune_writes_the_cli_bytes(cli, tmp_path):
-    cli("tune", "--spec", SPEC, "--out", "cli", "--threads", "2", "--max-evaluations", BUDGET, "--quiet")
+    cli("tune", "--spec", SHORT_SPEC, "--out", "cli", "--threads", "2", "--max-evaluations", BUDGET, "--quiet")
     events = []
-    result = t3tune.tune(SPEC, out_dir=tmp_path / "py", threads=1, max_evaluations=BUDGET, progress=events.append)
+    result = t3tune.tune(SHORT_SPEC, out_dir=tmp_path / "py", threads=1, max_evaluations=BUDGET, progress=events.append)
     for name in ["tuned.json", "history.csv"]:  # neither depends on the thread count (summary.json has times)
         assert (tmp_path / "cli" / name).read_bytes() == (tmp_path / "py" / name).read_bytes(), name
     tuned = json.loads((tmp_path / "cli" / "tuned.json").read_text())
@@ -55,7 +55,7 @@ def test_ctrl_c_stops_and_returns_the_best_so_far(tmp_path):
         if len(calls) == 1:
             os.kill(os.getpid(), signal.SIGINT)  # as Ctrl-C in a terminal
 
-    result = t3tune.tune(SPEC, out_dir=tmp_path / "run", threads=2, max_evaluations=40, progress=progress)
+    result = t3tune.tune(SHORT_SPEC, out_dir=tmp_path / "run", threads=2, max_evaluations=40, progress=progress)
     assert result["termination"] == "interrupted" and result["interrupted"]
     cost = result["history"]["cost"]
     assert 1 <= result["evaluations"] < 41 and len(cost) == result["evaluations"]
@@ -65,8 +65,8 @@ def test_ctrl_c_stops_and_returns_the_best_so_far(tmp_path):
         assert result["history"][name][best_row] == value
     # The best so far is written, and the checkpoint lets a resumed run finish the budget.
     assert json.loads((tmp_path / "run" / "tuned.json").read_text())["gains"] == result["gains"]
-    resumed = t3tune.tune(SPEC, out_dir=tmp_path / "run", threads=2, max_evaluations=40, resume=True)
-    full = t3tune.tune(SPEC, threads=2, max_evaluations=40)
+    resumed = t3tune.tune(SHORT_SPEC, out_dir=tmp_path / "run", threads=2, max_evaluations=40, resume=True)
+    full = t3tune.tune(SHORT_SPEC, threads=2, max_evaluations=40)
     assert resumed["gains"] == full["gains"] and resumed["best_cost"] == full["best_cost"]
 
 
@@ -75,7 +75,7 @@ def test_callback_errors_stop_the_tuning_and_propagate():
         raise RuntimeError("stop here")
 
     with pytest.raises(RuntimeError, match="stop here"):
-        t3tune.tune(SPEC, threads=1, max_evaluations=BUDGET, progress=progress)
+        t3tune.tune(SHORT_SPEC, threads=1, max_evaluations=BUDGET, progress=progress)
 
 
 def test_bad_spec_has_the_cli_message(cli):

@@ -30,7 +30,7 @@ struct TuneOverrides {
 // tuning/paper.yaml in the working directory, else the source tree's.
 std::string DefaultTuneSpecPath();
 
-// InputError("SPEC (with the command-line overrides): ...") when the result is invalid.
+// InputError("<spec name> (with the command-line overrides): ...") when the result is invalid.
 TuneOptions TuneOptionsFor(const TuningSpec& spec, const TuneOverrides& overrides, const std::string& spec_name);
 
 }  // namespace t3tune

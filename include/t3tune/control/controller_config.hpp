@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/control/controller_gains.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/fuzzy/fls_layout.hpp"
@@ -25,45 +26,56 @@
 namespace t3tune {
 
 enum class ControllerPreset { kPaper, kDefault };
-const char* ControllerPresetToString(ControllerPreset p);  // "paper", "default"
-bool StringToControllerPreset(const std::string& name, ControllerPreset* p);
+inline constexpr EnumName<ControllerPreset> kControllerPresetNames[] = {
+    {ControllerPreset::kDefault, "default"}, {ControllerPreset::kPaper, "paper"}};
+T3TUNE_ENUM_FUNCTIONS(ControllerPreset, kControllerPresetNames)
 
 // Signals the controller can compute from what it sees; the estimator's inputs are chosen by the model's
 // input names (an FLS input named "e3" reads e3 = z3 - z3d, measured).
 enum class ControllerSignal { kE1, kE2, kE3, kZ1, kZ2, kZ3, kSigma1, kSigma1Dot };
-const char* ControllerSignalToString(ControllerSignal s);  // "e1", ..., "z3", "sigma1", "sigma1_dot"
-bool StringToControllerSignal(const std::string& name, ControllerSignal* s);
+inline constexpr EnumName<ControllerSignal> kControllerSignalNames[] = {
+    {ControllerSignal::kE1, "e1"}, {ControllerSignal::kE2, "e2"}, {ControllerSignal::kE3, "e3"},
+    {ControllerSignal::kZ1, "z1"}, {ControllerSignal::kZ2, "z2"}, {ControllerSignal::kZ3, "z3"},
+    {ControllerSignal::kSigma1, "sigma1"}, {ControllerSignal::kSigma1Dot, "sigma1_dot"}};
+T3TUNE_ENUM_FUNCTIONS(ControllerSignal, kControllerSignalNames)
 
 // What the FLS estimates. kErrorDynamics: Delta = F(z) - F(zd) + d (docs/definitions.md, "Plant and reference"; the default).
 // kPlant: F(z) + d, as an identified model of a log does; Delta_hat = FLS - F(zd), F(zd) = zd3' - zd2 * u1d.
 enum class EstimatorTarget { kErrorDynamics, kPlant };
-const char* EstimatorTargetToString(EstimatorTarget t);  // "error_dynamics", "plant"
-bool StringToEstimatorTarget(const std::string& name, EstimatorTarget* t);
+inline constexpr EnumName<EstimatorTarget> kEstimatorTargetNames[] = {
+    {EstimatorTarget::kErrorDynamics, "error_dynamics"}, {EstimatorTarget::kPlant, "plant"}};
+T3TUNE_ENUM_FUNCTIONS(EstimatorTarget, kEstimatorTargetNames)
 
 // The error signal s of the adaptation law w <- w + mu * s * xi * Ts (docs/definitions.md, "Online adaptation").
 // kSlidingVariable: sigma1 (the paper). kPredictionError: e3 - e3_hat of the controller's own e3 observer.
 // kTrackingError: (P e)_3, the Lyapunov-based law.
 enum class AdaptationSignal { kSlidingVariable, kPredictionError, kTrackingError };
-const char* AdaptationSignalToString(AdaptationSignal s);  // "sliding_variable", "prediction_error", "tracking_error"
-bool StringToAdaptationSignal(const std::string& name, AdaptationSignal* s);
+inline constexpr EnumName<AdaptationSignal> kAdaptationSignalNames[] = {
+    {AdaptationSignal::kPredictionError, "prediction_error"},
+    {AdaptationSignal::kSlidingVariable, "sliding_variable"},
+    {AdaptationSignal::kTrackingError, "tracking_error"}};
+T3TUNE_ENUM_FUNCTIONS(AdaptationSignal, kAdaptationSignalNames)
 
 // Which inputs the optimal (Sontag) law uses: both (multi-input, b is a 1x2 row) or u1 only (paper (27)).
 enum class OptimalInputs { kBoth, kU1 };
-const char* OptimalInputsToString(OptimalInputs o);  // "both", "u1"
-bool StringToOptimalInputs(const std::string& name, OptimalInputs* o);
+inline constexpr EnumName<OptimalInputs> kOptimalInputsNames[] = {
+    {OptimalInputs::kBoth, "both"}, {OptimalInputs::kU1, "u1"}};
+T3TUNE_ENUM_FUNCTIONS(OptimalInputs, kOptimalInputsNames)
 
 // Where the compensator output u_c goes: the channel it acts on. With couple_u1 (paper (5)/(55)) a
 // compensator on u2 is also added to u1.
 enum class CompensatorChannel { kU1, kU2 };
-const char* CompensatorChannelToString(CompensatorChannel c);  // "u1", "u2"
-bool StringToCompensatorChannel(const std::string& name, CompensatorChannel* c);
+inline constexpr EnumName<CompensatorChannel> kCompensatorChannelNames[] = {
+    {CompensatorChannel::kU1, "u1"}, {CompensatorChannel::kU2, "u2"}};
+T3TUNE_ENUM_FUNCTIONS(CompensatorChannel, kCompensatorChannelNames)
 
 // How sigma1' is obtained from measured signals. kFiltered: first-order filtered backward difference of the
 // measured sigma1 (time constant deriv_tau). kModel: c . e_hat', the error dynamics with Delta_hat and the
 // inputs currently applied.
 enum class SigmaDotSource { kFiltered, kModel };
-const char* SigmaDotSourceToString(SigmaDotSource s);  // "filtered", "model"
-bool StringToSigmaDotSource(const std::string& name, SigmaDotSource* s);
+inline constexpr EnumName<SigmaDotSource> kSigmaDotSourceNames[] = {
+    {SigmaDotSource::kModel, "model"}, {SigmaDotSource::kFiltered, "filtered"}};
+T3TUNE_ENUM_FUNCTIONS(SigmaDotSource, kSigmaDotSourceNames)
 
 // Which parts are on (docs/definitions.md, "Controller": each can be switched off).
 struct ControllerParts {

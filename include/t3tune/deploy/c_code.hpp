@@ -17,11 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
+
 namespace t3tune {
 
 enum class CPrecision { kDouble, kFloat };
-const char* CPrecisionToString(CPrecision p);  // "double", "float"
-bool StringToCPrecision(const std::string& name, CPrecision* p);
+inline constexpr EnumName<CPrecision> kCPrecisionNames[] = {
+    {CPrecision::kDouble, "double"}, {CPrecision::kFloat, "float"}};
+T3TUNE_ENUM_FUNCTIONS(CPrecision, kCPrecisionNames)
 
 // [A-Za-z_][A-Za-z0-9_]*, not starting with "__", at most 40 characters (the symbols add suffixes).
 bool IsCIdentifier(const std::string& s);

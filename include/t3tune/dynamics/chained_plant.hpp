@@ -15,15 +15,19 @@
 #include <cmath>
 #include <string>
 
+#include "t3tune/core/enum_names.hpp"
+
 namespace t3tune {
 
 enum class PlantFunction { kCaseStudy, kMild, kZero };
 enum class Disturbance { kCaseStudy, kZero };
 
-const char* PlantFunctionToString(PlantFunction f);
-bool StringToPlantFunction(const std::string& name, PlantFunction* f);
-const char* DisturbanceToString(Disturbance d);
-bool StringToDisturbance(const std::string& name, Disturbance* d);
+inline constexpr EnumName<PlantFunction> kPlantFunctionNames[] = {
+    {PlantFunction::kCaseStudy, "case_study"}, {PlantFunction::kMild, "mild"}, {PlantFunction::kZero, "zero"}};
+T3TUNE_ENUM_FUNCTIONS(PlantFunction, kPlantFunctionNames)
+inline constexpr EnumName<Disturbance> kDisturbanceNames[] = {
+    {Disturbance::kCaseStudy, "case_study"}, {Disturbance::kZero, "zero"}};
+T3TUNE_ENUM_FUNCTIONS(Disturbance, kDisturbanceNames)
 
 struct ChainedPlant {
   PlantFunction function = PlantFunction::kCaseStudy;

@@ -18,11 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
+
 namespace t3tune {
 
 enum class FlsType { kT1, kT2, kT3 };
-const char* FlsTypeToString(FlsType type);                 // "t1", "t2", "t3"
-bool StringToFlsType(const std::string& name, FlsType* type);
+inline constexpr EnumName<FlsType> kFlsTypeNames[] = {
+    {FlsType::kT1, "t1"}, {FlsType::kT2, "t2"}, {FlsType::kT3, "t3"}};
+T3TUNE_ENUM_FUNCTIONS(FlsType, kFlsTypeNames)
 
 struct FlsInput {
   std::string name;

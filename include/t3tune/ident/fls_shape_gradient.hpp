@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/ident/fls_parameter_vector.hpp"
 
 namespace t3tune {
@@ -34,8 +35,9 @@ namespace t3tune {
 // How the equation-error costs compute their shape Jacobian: this class, or ceres::Jet through the
 // evaluator (the consequent block is the exact regressor either way).
 enum class ShapeDerivatives { kAnalytic, kJet };
-const char* ShapeDerivativesToString(ShapeDerivatives d);  // "analytic", "jet"
-bool StringToShapeDerivatives(const std::string& name, ShapeDerivatives* d);
+inline constexpr EnumName<ShapeDerivatives> kShapeDerivativesNames[] = {
+    {ShapeDerivatives::kAnalytic, "analytic"}, {ShapeDerivatives::kJet, "jet"}};
+T3TUNE_ENUM_FUNCTIONS(ShapeDerivatives, kShapeDerivativesNames)
 
 class FlsShapeGradient {
  public:

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/smoothing_differentiator.hpp"
 
@@ -23,8 +24,9 @@ namespace t3tune {
 //           z - zd); u1d = exp(-5 t) is the reference input (sim/reference.hpp); F_true, when present, is
 //           read as the truth of that quantity. Only the equation-error method uses it.
 enum class IdentFrame { kPlant, kError };
-const char* IdentFrameToString(IdentFrame frame);  // "plant", "error"
-bool StringToIdentFrame(const std::string& name, IdentFrame* frame);
+inline constexpr EnumName<IdentFrame> kIdentFrameNames[] = {
+    {IdentFrame::kPlant, "plant"}, {IdentFrame::kError, "error"}};
+T3TUNE_ENUM_FUNCTIONS(IdentFrame, kIdentFrameNames)
 
 struct IdentSplitOptions {
   double block_seconds = 0.5;  // > 0

@@ -27,6 +27,7 @@
 #include <ceres/solver.h>
 #include <nlohmann/json.hpp>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
 #include "t3tune/ident/fls_regularisation.hpp"
 #include "t3tune/ident/ident_data.hpp"
@@ -36,12 +37,15 @@
 namespace t3tune {
 
 enum class IdentMethod { kEquationError, kOutputError };
-const char* IdentMethodToString(IdentMethod method);  // "equation", "output"
-bool StringToIdentMethod(const std::string& name, IdentMethod* method);
+inline constexpr EnumName<IdentMethod> kIdentMethodNames[] = {
+    {IdentMethod::kEquationError, "equation"}, {IdentMethod::kOutputError, "output"}};
+T3TUNE_ENUM_FUNCTIONS(IdentMethod, kIdentMethodNames)
 
 enum class RobustLoss { kNone, kHuber, kCauchy, kSoftL1 };
-const char* RobustLossToString(RobustLoss loss);  // "none", "huber", "cauchy", "soft_l1"
-bool StringToRobustLoss(const std::string& name, RobustLoss* loss);
+inline constexpr EnumName<RobustLoss> kRobustLossNames[] = {
+    {RobustLoss::kNone, "none"}, {RobustLoss::kHuber, "huber"}, {RobustLoss::kCauchy, "cauchy"},
+    {RobustLoss::kSoftL1, "soft_l1"}};
+T3TUNE_ENUM_FUNCTIONS(RobustLoss, kRobustLossNames)
 
 // How the Jacobian is computed. The consequent columns of equation error are the exact regressor in every
 // mode but kNumeric (y is linear in them). The shape columns of equation error (joint and projected):
@@ -52,8 +56,10 @@ bool StringToRobustLoss(const std::string& name, RobustLoss* loss);
 //   cross-check and benchmark baseline.
 // Output error uses Jets (seeded on what a window touches plus its state) for kAnalytic and kAutomatic.
 enum class IdentDerivatives { kAnalytic, kAutomatic, kNumeric };
-const char* IdentDerivativesToString(IdentDerivatives d);  // "analytic", "automatic", "numeric"
-bool StringToIdentDerivatives(const std::string& name, IdentDerivatives* d);
+inline constexpr EnumName<IdentDerivatives> kIdentDerivativesNames[] = {
+    {IdentDerivatives::kAnalytic, "analytic"}, {IdentDerivatives::kAutomatic, "automatic"},
+    {IdentDerivatives::kNumeric, "numeric"}};
+T3TUNE_ENUM_FUNCTIONS(IdentDerivatives, kIdentDerivativesNames)
 
 struct IdentifyOptions {
   // T1 and 3 MFs: what cross-validated selection picks on most of the logs measured (docs/identification.md).

@@ -91,7 +91,7 @@ struct YamlNode {
     return node.Scalar();
   }
   template <typename E>
-  E Enum(bool (*parse)(const std::string&, E*), const char* choices) const {
+  E Enum(bool (*parse)(const std::string&, E*), const std::string& choices) const {
     E e;
     const std::string s = String();
     if (!parse(s, &e)) Fail("'" + s + "' is not one of " + choices);

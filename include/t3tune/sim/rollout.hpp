@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/control/controller.hpp"
 #include "t3tune/control/controller_interface.hpp"
 #include "t3tune/sim/metrics.hpp"
@@ -31,7 +32,9 @@
 namespace t3tune {
 
 enum class RolloutStatus { kOk, kDiverged };
-const char* RolloutStatusToString(RolloutStatus s);  // "ok", "diverged"
+inline constexpr EnumName<RolloutStatus> kRolloutStatusNames[] = {
+    {RolloutStatus::kOk, "ok"}, {RolloutStatus::kDiverged, "diverged"}};
+T3TUNE_ENUM_FUNCTIONS(RolloutStatus, kRolloutStatusNames)
 
 struct RolloutResult {
   RolloutStatus status = RolloutStatus::kOk;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <string>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/dynamics/plant.hpp"
 #include "t3tune/dynamics/reference.hpp"
@@ -22,8 +23,8 @@
 namespace t3tune {
 
 enum class Integrator { kRk4, kCvode };
-const char* IntegratorToString(Integrator i);  // "rk4", "cvode"
-bool StringToIntegrator(const std::string& name, Integrator* i);
+inline constexpr EnumName<Integrator> kIntegratorNames[] = {{Integrator::kRk4, "rk4"}, {Integrator::kCvode, "cvode"}};
+T3TUNE_ENUM_FUNCTIONS(Integrator, kIntegratorNames)
 
 struct Scenario {
   PlantPtr plant = CaseStudyPlant();                  // F + d (shared; the simulator clones it per thread)

@@ -12,13 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/tune/tuning_problem.hpp"
 
 namespace t3tune {
 
 enum class TuneAggregate { kMean, kQuantile };
-const char* TuneAggregateToString(TuneAggregate aggregate);  // "mean", "quantile"
-bool StringToTuneAggregate(const std::string& name, TuneAggregate* aggregate);
+inline constexpr EnumName<TuneAggregate> kTuneAggregateNames[] = {
+    {TuneAggregate::kMean, "mean"}, {TuneAggregate::kQuantile, "quantile"}};
+T3TUNE_ENUM_FUNCTIONS(TuneAggregate, kTuneAggregateNames)
 
 // `penalty` must be finite and > 0.
 double PenalizedScenarioCost(const ScenarioOutcome& outcome, double penalty);

@@ -9,11 +9,17 @@
 
 #include <string>
 
+#include "t3tune/core/enum_names.hpp"
+
 namespace t3tune {
 
 enum class TuneAlgorithm { kBobyqa, kSbplx, kCobyla, kNelderMead, kCrs2, kIsres, kDirect, kEsch };
 
-const char* TuneAlgorithmToString(TuneAlgorithm algorithm);  // "BOBYQA", ..., "NELDERMEAD", ...
+inline constexpr EnumName<TuneAlgorithm> kTuneAlgorithmNames[] = {
+    {TuneAlgorithm::kBobyqa, "BOBYQA"}, {TuneAlgorithm::kSbplx, "SBPLX"}, {TuneAlgorithm::kCobyla, "COBYLA"},
+    {TuneAlgorithm::kNelderMead, "NELDERMEAD"}, {TuneAlgorithm::kCrs2, "CRS2"}, {TuneAlgorithm::kIsres, "ISRES"},
+    {TuneAlgorithm::kDirect, "DIRECT"}, {TuneAlgorithm::kEsch, "ESCH"}};
+inline const char* TuneAlgorithmToString(TuneAlgorithm a) { return NameOf(kTuneAlgorithmNames, a); }
 bool StringToTuneAlgorithm(const std::string& name, TuneAlgorithm* algorithm);
 bool IsGlobalAlgorithm(TuneAlgorithm algorithm);
 // "BOBYQA, SBPLX, COBYLA, NELDERMEAD, CRS2, ISRES, DIRECT, ESCH", for error messages and --help.

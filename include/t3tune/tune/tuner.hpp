@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/core/enum_names.hpp"
 #include "t3tune/tune/aggregate.hpp"
 #include "t3tune/tune/evaluation_record.hpp"
 #include "t3tune/tune/scenario_executor.hpp"
@@ -85,8 +86,11 @@ struct TuneOptions {
 };
 
 enum class TuneTermination { kConverged, kMaxEvaluations, kMaxWallTime, kInterrupted, kFailure };
-const char* TuneTerminationToString(TuneTermination t);  // "converged", "max_evaluations", ...
-bool StringToTuneTermination(const std::string& name, TuneTermination* t);
+inline constexpr EnumName<TuneTermination> kTuneTerminationNames[] = {
+    {TuneTermination::kConverged, "converged"}, {TuneTermination::kMaxEvaluations, "max_evaluations"},
+    {TuneTermination::kMaxWallTime, "max_wall_time"}, {TuneTermination::kInterrupted, "interrupted"},
+    {TuneTermination::kFailure, "failure"}};
+T3TUNE_ENUM_FUNCTIONS(TuneTermination, kTuneTerminationNames)
 
 struct TuneStartReport {
   std::vector<double> start_x;
