@@ -16,6 +16,8 @@ endif()
 option(T3TUNE_WITH_OPENMP "Parallel rollouts with OpenMP" ON)
 option(T3TUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(T3TUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(T3TUNE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (docs/reliability.md)" OFF)
+
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
@@ -38,6 +40,13 @@ target_include_directories(t3tune PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_options(t3tune PRIVATE ${T3TUNE_WARNINGS})
+if(T3TUNE_SANITIZE)
+  # PUBLIC: everything linking the library (program, tests, examples, an installed consumer) is instrumented
+  # too. A finding aborts the process, so a test that triggers one fails instead of printing a report.
+  set(T3TUNE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
+  target_link_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
+endif()
 # The vectorised evaluator: with errno semantics GCC turns every sqrt into a scalar call behind a check (the
 # evaluator's arguments are never negative, and nothing reads errno). Results are the same bits.
 set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
