@@ -4,6 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
@@ -22,6 +24,7 @@ struct CompareOptions {
 };
 
 void RunCompare(const CompareOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   Table2Options t;
   ControllerPreset preset;
   if (!StringToControllerPreset(o.preset, &preset)) {
@@ -60,7 +63,7 @@ void AddCompareCommand(CLI::App& app) {
       "mean +- standard deviation over the seeds, printed beside the paper's values.");
   cmd->add_option("--out", opts->out_dir, "Output directory (table2.csv, table2.json)")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per cell")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--threads", opts->threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 1024));
+  AddThreadsOption(cmd, &opts->threads, "OpenMP threads (default: all cores)");
   cmd->add_option("--preset", opts->preset, "Controller preset: default or paper")->capture_default_str();
   cmd->add_option("--horizon", opts->t_final, "Horizon T [s]")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--variances", opts->variances, "Process-noise variances")->delimiter(',')->capture_default_str();

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -17,6 +18,7 @@ struct EvalOptions {
 };
 
 void RunEval(const EvalOptions& o) {
+  if (!o.out_path.empty()) CheckOutputFile(o.out_path, "--out");
   const FlsModel model = ReadModelFile(o.model_path);
   const CsvTable points = ReadCsv(o.points_path);
   std::vector<const std::vector<double>*> cols;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/core/atomic_file.hpp"
@@ -33,6 +34,7 @@ std::string ProvenanceText(const std::string& from, const ParameterFile& pf) {
 }
 
 void RunExport(const ExportOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   if (o.params_path.empty() == o.preset.empty()) throw InputError("export: give exactly one of --params and --preset");
   CCodeOptions code_options;
   code_options.name = o.name;

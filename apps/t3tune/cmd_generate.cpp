@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/ident/dataset_generator.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -18,6 +19,7 @@ struct GenerateOptions {
 };
 
 void RunGenerate(GenerateOptions o) {
+  CheckOutputFile(o.out_path, "--out");
   if (!StringToPlantFunction(o.function, &o.dataset.function)) {
     throw InputError("--function: unknown '" + o.function + "' (expected case_study, mild or zero)");
   }

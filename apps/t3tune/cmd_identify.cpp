@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -27,6 +29,8 @@ struct IdentifyCommandOptions {
 };
 
 void RunIdentify(IdentifyCommandOptions o) {
+  CheckOutputFile(o.out_path, "--out");
+  if (!o.report_path.empty()) CheckOutputFile(o.report_path, "--report");
   if (!StringToFlsType(o.type, &o.identify.type)) throw InputError("--type: expected t1, t2 or t3, got '" + o.type + "'");
   if (!StringToIdentFrame(o.frame, &o.identify.frame)) {
     throw InputError("--frame: expected plant or error, got '" + o.frame + "'");
@@ -87,8 +91,7 @@ void AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--loss", o->loss, "Robust loss: none, huber, cauchy, soft_l1")->capture_default_str();
   cmd->add_option("--loss-scale", o->identify.loss_scale, "Robust loss scale (units of y)")->capture_default_str();
-  cmd->add_option("--threads", o->identify.num_threads, "Threads (Ceres and the variable-projection loop)")
-      ->capture_default_str();
+  AddThreadsOption(cmd, &o->identify.num_threads, "Threads (Ceres and the variable-projection loop; default 1)");
   cmd->add_option("--derivatives", o->derivatives,
                   "Jacobian: analytic (hand-derived shape gradient), automatic (ceres::Jet) or numeric "
                   "(forward differences); output error uses Jets for analytic and automatic")

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/io/model_file.hpp"
@@ -33,6 +34,7 @@ void RunPlot(const PlotOptions& o) {
   if (o.trajectories.empty() && o.model.empty() && o.history.empty() && o.table2.empty()) {
     throw InputError("plot: nothing to draw; give --trajectory, --model, --history or --table2");
   }
+  CheckOutputDirectory(o.out_dir, "--out");
   std::vector<std::string> written;
   std::vector<LabelledTable> runs;
   for (size_t k = 0; k < o.trajectories.size(); ++k) runs.push_back(Load(o.trajectories[k], "run" + std::to_string(k + 1)));

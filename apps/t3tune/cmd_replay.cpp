@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/io/sim_config.hpp"
@@ -17,6 +18,7 @@ struct ReplayOptions {
 };
 
 void RunReplay(const ReplayOptions& o) {
+  CheckOutputFile(o.out_path, "--out");
   const SimConfig config = o.config_path.empty() ? DefaultSimConfig() : ReadSimConfig(o.config_path);
   const Scenario& s = config.scenario;
   if (s.process_noise_variance > 0.0 || s.measurement_noise_variance > 0.0) {

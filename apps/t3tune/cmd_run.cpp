@@ -5,12 +5,18 @@
 #include <string>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
+#include "t3tune/tune/tuning_spec.hpp"
 #include "workflows/main_job.hpp"
 
 namespace t3tune::app {
 namespace {
 
 void RunMain(const MainJobOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
+  // The spec is read again by the job's tuning step, after identification: a typo must fail before that.
+  if (!o.spec_path.empty()) (void)ReadTuningSpec(o.spec_path, "");
   const MainJobReport r = RunMainJob(o);
   std::fputs(r.text.c_str(), stdout);
   std::printf("Report: %s/report.txt (%zu files written under %s)\n", o.out_dir.c_str(), r.artefacts.size(),
@@ -32,7 +38,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--evaluations", opts->tune_evaluations, "Tuning budget (evaluations)")
       ->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--seeds", opts->compare_seeds, "Seeds per Table 2 cell")->capture_default_str()->check(CLI::Range(1, 10000));
-  cmd->add_option("--threads", opts->threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
+  AddThreadsOption(cmd, &opts->threads, "Threads (default: all cores)");
   cmd->add_option("--seed", opts->seed, "Seed of the logging run and the tuner")->capture_default_str();
   cmd->add_flag("!--no-table", opts->identification_table, "Skip the identification table of the committed logs");
   cmd->add_flag("!--no-plots", opts->plots, "Skip the figures");

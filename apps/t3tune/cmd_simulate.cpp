@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -19,6 +20,7 @@ struct SimulateOptions {
 };
 
 void RunSimulate(const SimulateOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   ControllerPreset preset = ControllerPreset::kDefault;
   const bool has_preset = !o.preset.empty();
   if (has_preset && !StringToControllerPreset(o.preset, &preset)) {
@@ -27,13 +29,12 @@ void RunSimulate(const SimulateOptions& o) {
   SimConfig config = o.config_path.empty() ? DefaultSimConfig(preset)
                                            : ReadSimConfig(o.config_path, has_preset ? &preset : nullptr);
   if (!o.params_path.empty()) {
-    // A full parameter file (t3tune-params/1, or tune's tuned.json with its whole controller) replaces the
-    // controller; a plain {"gains": {...}} object only sets those gains.
+    // A document with a "format" (t3tune-params/1, or tune's tuned.json with its whole controller) replaces
+    // the controller, and any other format or version is refused; a plain {"gains": {...}} object only sets
+    // those gains.
     const nlohmann::json j = ReadJsonFile(o.params_path);
-    const bool tuned = j.is_object() && j.value("format", "") == kTunedFileFormat;
-    if (IsParameterFile(j) || tuned) {
-      config.controller = (tuned ? ParameterFileFromTunedJson(j, o.params_path)
-                                 : ParameterFileFromJson(j, o.params_path)).controller;
+    if (j.is_object() && j.contains("format")) {
+      config.controller = ParameterFileFromEitherJson(j, o.params_path).controller;
       if (config.controller.ts != config.scenario.ts) {
         throw InputError(o.params_path + ": controller.ts = " + std::to_string(config.controller.ts) +
                          " differs from the scenario's ts = " + std::to_string(config.scenario.ts));

@@ -7,9 +7,10 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
@@ -44,6 +45,7 @@ std::string DefaultSpecPath() {
 }
 
 void RunTune(const TuneCliOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   const std::string spec_path = o.spec_path.empty() ? DefaultSpecPath() : o.spec_path;
   const TuningSpec spec = ReadTuningSpec(spec_path, o.config_path);
   TuneOptions options = spec.options;
@@ -51,8 +53,7 @@ void RunTune(const TuneCliOptions& o) {
     throw InputError("--algorithm: unknown algorithm '" + o.algorithm + "' (expected one of " +
                      TuneAlgorithmNames() + ")");
   }
-  const unsigned hw = std::thread::hardware_concurrency();
-  options.num_threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
+  options.num_threads = o.threads > 0 ? o.threads : ResolveThreadCount("0");
   if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
   if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
   if (o.starts > 0) options.num_starts = o.starts;
@@ -112,7 +113,7 @@ void AddTuneCommand(CLI::App& app) {
   cmd->add_option("--config", opts->config_path, "Base simulation config (YAML); overrides the spec's config:");
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
   cmd->add_option("--out", opts->out_dir, "Output directory")->required();
-  cmd->add_option("--threads", opts->threads, "Threads for the rollouts (default: all cores)")->check(CLI::PositiveNumber);
+  AddThreadsOption(cmd, &opts->threads, "Threads for the rollouts (default: all cores)");
   cmd->add_option("--seed", opts->seed, "Seed of the start design and the stochastic algorithms")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-evaluations", opts->max_evaluations, "Evaluation budget (overrides the spec)")

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"t3tune: type-3 fuzzy identification, controller tuning and export for chained-form robots"};
@@ -23,11 +24,18 @@ int main(int argc, char** argv) {
   t3tune::app::AddExportCommand(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // One line (CLI11's own exit() adds a second "Run with --help" line); CLI11 echoes the user's text.
+    std::fprintf(stderr, "t3tune: error: %s (see --help)\n", t3tune::EscapeForMessage(e.what()).c_str());
+    return 2;
   } catch (const t3tune::InputError& e) {
-    std::fprintf(stderr, "t3tune: error: %s\n", e.what());
+    std::fprintf(stderr, "t3tune: error: %s\n", t3tune::EscapeForMessage(e.what(), 400).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "t3tune: internal error: %s\n", e.what());

@@ -7,6 +7,7 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 
 namespace t3tune {
 namespace {
@@ -44,7 +45,7 @@ const std::vector<double>& CsvTable::Column(const std::string& name, const std::
   if (c < 0) {
     std::string have;
     for (size_t k = 0; k < names.size(); ++k) have += (k ? ", " : "") + names[k];
-    throw InputError(source + ": missing column '" + name + "' (have: " + have + ")");
+    throw InputError(source + ": missing column " + QuoteForMessage(name) + " (have: " + EscapeForMessage(have, 200) + ")");
   }
   return columns[static_cast<size_t>(c)];
 }
@@ -70,7 +71,7 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
         if (cells[c].empty()) throw InputError::AtLine(source, lineno, "empty column name in header (column " +
                                                                             std::to_string(c + 1) + ")");
         for (size_t k = 0; k < c; ++k) {
-          if (cells[k] == cells[c]) throw InputError::AtLine(source, lineno, "duplicate column '" + cells[c] + "'");
+          if (cells[k] == cells[c]) throw InputError::AtLine(source, lineno, "duplicate column " + QuoteForMessage(cells[c]));
         }
         char* end = nullptr;
         std::strtod(cells[c].c_str(), &end);
@@ -93,10 +94,10 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
       errno = 0;
       const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
       if (cell.empty() || end == cell.c_str() || *end != '\0') {
-        throw InputError::AtLine(source, lineno, "column '" + t.names[c] + "': '" + cell + "' is not a number");
+        throw InputError::AtLine(source, lineno, "column " + QuoteForMessage(t.names[c]) + ": " + QuoteForMessage(cell) + " is not a number");
       }
       if (!std::isfinite(v)) {
-        throw InputError::AtLine(source, lineno, "column '" + t.names[c] + "': value '" + cell + "' is not finite");
+        throw InputError::AtLine(source, lineno, "column " + QuoteForMessage(t.names[c]) + ": value " + QuoteForMessage(cell) + " is not finite");
       }
       t.columns[c].push_back(v);
     }

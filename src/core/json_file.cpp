@@ -5,10 +5,27 @@
 
 namespace t3tune {
 
+namespace {
+
+// Thrown from the parser callback to stop at the first container beyond the depth bound.
+struct TooDeep {};
+
+}  // namespace
+
 nlohmann::json ReadJsonFile(const std::string& path) {
   const std::string text = ReadFileToString(path);
+  // nlohmann parses iteratively, but copying, comparing and dumping a document recurse once per level: a
+  // deeply nested file would overflow the stack later. Every format the program reads nests a few levels.
+  const auto bound_depth = [](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
+    const bool opens = event == nlohmann::json::parse_event_t::object_start ||
+                       event == nlohmann::json::parse_event_t::array_start;
+    if (opens && depth >= kMaxJsonDepth) throw TooDeep{};
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, bound_depth);
+  } catch (const TooDeep&) {
+    throw InputError(path + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels; refused");
   } catch (const nlohmann::json::parse_error& e) {
     long line = 1;
     for (size_t i = 0; i < e.byte && i < text.size(); ++i) line += text[i] == '\n';

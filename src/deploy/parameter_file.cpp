@@ -350,8 +350,11 @@ std::string StringOr(const json& j, const char* key) {
 }  // namespace
 
 ParameterFile ParameterFileFromTunedJson(const json& j, const std::string& source) {
-  if (StringOr(j, "format") != kTunedFileFormat) {
-    throw InputError::AtKey(source, "format", std::string("expected \"") + kTunedFileFormat + "\"");
+  if (!j.is_object()) throw InputError(source + ": expected a JSON object (a t3tune tuned file)");
+  const auto format = j.find("format");
+  if (format == j.end() || !format->is_string() || format->get<std::string>() != kTunedFileFormat) {
+    throw InputError::AtKey(source, "format", std::string("expected \"") + kTunedFileFormat + "\", got " +
+                            (format == j.end() ? std::string("nothing") : ObjectReader::Brief(*format)));
   }
   for (const char* key : {"controller", "provenance"}) {
     if (!j.contains(key) || !j.at(key).is_object()) throw InputError::AtKey(source, key, "missing (expected an object)");
@@ -379,13 +382,13 @@ ParameterFile ParameterFileFromTunedJson(const json& j, const std::string& sourc
 
 bool IsParameterFile(const json& j) { return StringOr(j, "format").rfind("t3tune-params/", 0) == 0; }
 
-ParameterFile ReadParameterOrTunedFile(const std::string& path) {
-  const json j = ReadJsonFile(path);
-  if (StringOr(j, "format") == kTunedFileFormat) {
-    return ParameterFileFromTunedJson(j, path);
-  }
-  return ParameterFileFromJson(j, path);
+ParameterFile ParameterFileFromEitherJson(const json& j, const std::string& source) {
+  // Any version of the tuned format goes to its reader, which names the version it expects.
+  if (StringOr(j, "format").rfind("t3tune-tuned/", 0) == 0) return ParameterFileFromTunedJson(j, source);
+  return ParameterFileFromJson(j, source);
 }
+
+ParameterFile ReadParameterOrTunedFile(const std::string& path) { return ParameterFileFromEitherJson(ReadJsonFile(path), path); }
 
 bool SameControllerConfig(const ControllerConfig& a, const ControllerConfig& b, std::string* difference) {
   Differ d(difference);

@@ -7,7 +7,9 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "yaml_document.hpp"
 
 namespace t3tune {
 namespace {
@@ -23,7 +25,7 @@ struct Node {
   void CheckKeys(const std::set<std::string>& allowed) const {
     if (!node.IsMap()) Fail("expected a mapping");
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyForMessage(kv.first.Scalar());  // LoadYamlDocument: keys are scalars
       if (allowed.count(key) == 0) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -198,12 +200,7 @@ SimConfig DefaultSimConfig(ControllerPreset preset) {
 
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
                          const ControllerPreset* preset_override) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlDocument(yaml_text, source);
   SimConfig c = DefaultSimConfig(preset_override != nullptr ? *preset_override : ControllerPreset::kDefault);
   if (root.IsNull()) return c;
   const Node top{root, "", source};

@@ -1,15 +1,18 @@
 #include "t3tune/tune/tune_checkpoint.hpp"
 
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 
 namespace t3tune {
 namespace {
 
-constexpr const char* kCheckpointFormat = "t3tune-checkpoint/1";
+constexpr const char* kCheckpointFormat = "t3tune-checkpoint/2";
 
 // JSON has no NaN or infinity; nlohmann writes them as null, and null reads back as NaN.
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -73,7 +76,31 @@ nlohmann::json RecordToJson(const EvaluationRecord& r) {
           {"outcomes", outcomes}};
 }
 
-EvaluationRecord RecordFromJson(const nlohmann::json& j, const Reader& rd, const std::string& where) {
+// What every record must match: the run's variables (with their bounds) and its number of scenarios, read
+// from the checkpoint's own identity (which the tuner then compares with the run's).
+struct RecordShape {
+  std::vector<double> lower, upper;
+  size_t num_scenarios = 0;
+};
+
+RecordShape ShapeFromIdentity(const nlohmann::json& identity, const Reader& rd) {
+  RecordShape shape;
+  const nlohmann::json& vars = rd.At(identity, "variables", "identity.");
+  if (!vars.is_array() || vars.empty()) rd.Fail("identity.variables", "expected a non-empty array");
+  for (size_t i = 0; i < vars.size(); ++i) {
+    const std::string w = "identity.variables[" + std::to_string(i) + "].";
+    shape.lower.push_back(rd.Double(rd.At(vars[i], "lower", w), w + "lower"));
+    shape.upper.push_back(rd.Double(rd.At(vars[i], "upper", w), w + "upper"));
+    if (!(shape.lower.back() <= shape.upper.back())) rd.Fail(w + "lower", "expected finite bounds, lower <= upper");
+  }
+  const int m = rd.Int(rd.At(identity, "num_scenarios", "identity."), "identity.num_scenarios");
+  if (m < 1) rd.Fail("identity.num_scenarios", "expected an integer >= 1");
+  shape.num_scenarios = static_cast<size_t>(m);
+  return shape;
+}
+
+EvaluationRecord RecordFromJson(const nlohmann::json& j, const Reader& rd, const std::string& where,
+                                const RecordShape& shape, int start, int index) {
   EvaluationRecord r;
   r.start = rd.Int(rd.At(j, "start", where), where + "start");
   r.index_in_start = rd.Int(rd.At(j, "index", where), where + "index");
@@ -93,6 +120,38 @@ EvaluationRecord RecordFromJson(const nlohmann::json& j, const Reader& rd, const
     o.terms = rd.Doubles(rd.At(outs[i], "terms", w), w + "terms");
     r.outcomes.push_back(std::move(o));
   }
+  // Everything later code indexes by variable or by scenario is checked here, so a short array is a message,
+  // not a read past the end.
+  const auto expect_size = [&](const char* key, size_t got, size_t want, const char* of) {
+    if (got != want) {
+      rd.Fail(where + key, "expected " + std::to_string(want) + " entries (one per " + of + "), got " +
+                               std::to_string(got));
+    }
+  };
+  expect_size("u", r.u.size(), shape.lower.size(), "variable");
+  expect_size("x", r.x.size(), shape.lower.size(), "variable");
+  expect_size("scenario_costs", r.scenario_costs.size(), shape.num_scenarios, "scenario");
+  expect_size("outcomes", r.outcomes.size(), shape.num_scenarios, "scenario");
+  if (r.start != start) rd.Fail(where + "start", "expected " + std::to_string(start));
+  if (r.index_in_start != index) rd.Fail(where + "index", "expected " + std::to_string(index));
+  if (!std::isfinite(r.cost)) rd.Fail(where + "cost", "expected a finite number");
+  for (size_t i = 0; i < r.x.size(); ++i) {
+    if (!(r.x[i] >= shape.lower[i] && r.x[i] <= shape.upper[i])) {
+      rd.Fail(where + "x[" + std::to_string(i) + "]",
+              FormatDouble(r.x[i]) + " outside the variable's bounds [" + FormatDouble(shape.lower[i]) + ", " +
+                  FormatDouble(shape.upper[i]) + "]");
+    }
+  }
+  for (size_t i = 0; i < r.scenario_costs.size(); ++i) {
+    if (!std::isfinite(r.scenario_costs[i])) {
+      rd.Fail(where + "scenario_costs[" + std::to_string(i) + "]", "expected a finite number");
+    }
+  }
+  int diverged = 0;
+  for (const ScenarioOutcome& o : r.outcomes) diverged += o.diverged ? 1 : 0;
+  if (r.num_diverged != diverged) {
+    rd.Fail(where + "num_diverged", "expected " + std::to_string(diverged) + " (the diverged outcomes)");
+  }
   return r;
 }
 
@@ -110,21 +169,39 @@ nlohmann::json CheckpointToJson(const TuneCheckpoint& c) {
                       {"elapsed_seconds", c.elapsed_seconds},
                       {"starts", starts}};
   if (c.has_initial) j["initial"] = RecordToJson(c.initial);
+  j["checksum"] = CheckpointChecksum(j);
   return j;
+}
+
+std::string CheckpointChecksum(const nlohmann::json& j) {
+  nlohmann::json body = j;
+  if (body.is_object()) body.erase("checksum");
+  // FNV-1a (64 bit) of the compact dump: objects dump with sorted keys and doubles in shortest round-trip
+  // form, so the text (and the sum) is the same after a read.
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : body.dump()) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
+  return std::string("fnv1a64:") + hex;
 }
 
 TuneCheckpoint CheckpointFromJson(const nlohmann::json& j, const std::string& path) {
   const Reader rd(path);
   if (!j.is_object() || !j.contains("format") || j.at("format") != kCheckpointFormat) {
-    throw InputError::AtKey(path, "format", std::string("not a tuning checkpoint (expected \"") +
+    throw InputError::AtKey(path, "format", std::string("not a tuning checkpoint of this version (expected \"") +
                                                 kCheckpointFormat + "\")");
+  }
+  const nlohmann::json& sum = rd.At(j, "checksum", "");
+  if (!sum.is_string() || sum.get<std::string>() != CheckpointChecksum(j)) {
+    rd.Fail("checksum", "does not match the contents (the file was edited or damaged); rerun without --resume");
   }
   TuneCheckpoint c;
   c.identity = rd.At(j, "identity", "");
+  const RecordShape shape = ShapeFromIdentity(c.identity, rd);
   c.elapsed_seconds = rd.Double(rd.At(j, "elapsed_seconds", ""), "elapsed_seconds");
   if (j.contains("initial")) {
     c.has_initial = true;
-    c.initial = RecordFromJson(j.at("initial"), rd, "initial.");
+    c.initial = RecordFromJson(j.at("initial"), rd, "initial.", shape, -1, 0);
   }
   const nlohmann::json& starts = rd.At(j, "starts", "");
   if (!starts.is_array()) throw InputError::AtKey(path, "starts", "expected an array");
@@ -132,8 +209,8 @@ TuneCheckpoint CheckpointFromJson(const nlohmann::json& j, const std::string& pa
     if (!starts[s].is_array()) throw InputError::AtKey(path, "starts[" + std::to_string(s) + "]", "expected an array");
     std::vector<EvaluationRecord> records;
     for (size_t k = 0; k < starts[s].size(); ++k) {
-      records.push_back(RecordFromJson(starts[s][k], rd,
-                                       "starts[" + std::to_string(s) + "][" + std::to_string(k) + "]."));
+      records.push_back(RecordFromJson(starts[s][k], rd, "starts[" + std::to_string(s) + "][" + std::to_string(k) + "].",
+                                       shape, static_cast<int>(s), static_cast<int>(k)));
     }
     c.starts.push_back(std::move(records));
   }

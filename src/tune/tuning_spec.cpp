@@ -7,7 +7,9 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
+#include "../io/yaml_document.hpp"
 
 namespace t3tune {
 namespace {
@@ -37,7 +39,7 @@ class SpecNode {
   void CheckKeys(const std::set<std::string>& allowed) const {
     if (!node_.IsMap()) Fail("expected a mapping");
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = KeyForMessage(kv.first.Scalar());  // LoadYamlDocument: keys are scalars
       if (allowed.count(k) == 0) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -261,12 +263,7 @@ void ReadBudget(const SpecNode& n, TuneOptions* o) {
 
 TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
                            const std::string& config_override) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlDocument(yaml_text, source);
   TuningSpec spec;
   spec.path = source;
   const SpecNode top(root, "", &spec.path);
@@ -285,7 +282,7 @@ TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& sour
   }
   if (!spec.config_path.empty()) {
     base = ReadSimConfig(spec.config_path);  // its own messages name the config file
-    const YAML::Node doc = YAML::LoadFile(spec.config_path);
+    const YAML::Node doc = LoadYamlDocument(ReadFileToString(spec.config_path), spec.config_path);
     if (doc.IsMap() && doc["scenario"]) config_scenario = doc["scenario"];
   }
 

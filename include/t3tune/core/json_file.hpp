@@ -1,4 +1,5 @@
-// Reading JSON documents with one-line errors that name the file and the byte of a syntax error.
+// Reading JSON documents with one-line errors that name the file and the byte of a syntax error, and a bound
+// on the nesting depth.
 #pragma once
 
 #include <string>
@@ -6,6 +7,9 @@
 #include <nlohmann/json.hpp>
 
 namespace t3tune {
+
+// Arrays and objects nested deeper than this are refused (InputError) while parsing.
+constexpr int kMaxJsonDepth = 64;
 
 nlohmann::json ReadJsonFile(const std::string& path);
 // Atomic, 2-space indented, numbers in shortest round-trip form.

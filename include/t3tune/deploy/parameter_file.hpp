@@ -77,7 +77,10 @@ bool IsParameterFile(const nlohmann::json& j);
 // refused as ParameterFileFromJson refuses it.
 constexpr const char* kTunedFileFormat = "t3tune-tuned/1";
 ParameterFile ParameterFileFromTunedJson(const nlohmann::json& j, const std::string& source);
-// Reads either format, by its "format" key.
+// Either format, by its "format" key ("t3tune-tuned/..." of any version: the tuned reader, which refuses a
+// version other than kTunedFileFormat; anything else: ParameterFileFromJson, which refuses a format other than
+// kParameterFileFormat).
+ParameterFile ParameterFileFromEitherJson(const nlohmann::json& j, const std::string& source);
 ParameterFile ReadParameterOrTunedFile(const std::string& path);
 
 // Exact equality of everything a parameter file stores (doubles compared bit for bit). On a difference writes

@@ -1,6 +1,10 @@
 // The tuner's checkpoint: the run's identity (what must not change for a resume to be exact) and every
-// evaluation so far, per start. JSON ("format": "t3tune-checkpoint/1"); doubles are written in shortest
+// evaluation so far, per start. JSON ("format": "t3tune-checkpoint/2"); doubles are written in shortest
 // round-trip form, so replayed costs are bit-identical. Non-finite scenario terms are stored as null.
+// "checksum" (CheckpointChecksum) covers the rest of the document; reading checks it, then every record
+// against the identity: u and x have one entry per identity.variables (x within their bounds), scenario_costs
+// and outcomes one per identity.num_scenarios, start and index match the record's place, costs are finite,
+// num_diverged counts the diverged outcomes.
 #pragma once
 
 #include <string>
@@ -23,6 +27,9 @@ struct TuneCheckpoint {
 nlohmann::json CheckpointToJson(const TuneCheckpoint& checkpoint);
 // Throws InputError("PATH: key: ...") for a malformed file.
 TuneCheckpoint CheckpointFromJson(const nlohmann::json& j, const std::string& path);
+
+// "fnv1a64:<16 hex digits>" of the document without its "checksum" key.
+std::string CheckpointChecksum(const nlohmann::json& j);
 
 void WriteCheckpoint(const std::string& path, const TuneCheckpoint& checkpoint);  // atomic
 TuneCheckpoint ReadCheckpoint(const std::string& path);
