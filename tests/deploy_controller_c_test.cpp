@@ -10,7 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -532,6 +535,114 @@ TEST(DeployControllerC, FloatPrecisionCompilesAndClosesTheLoop) {
   const double rmse_lib = std::sqrt(sq_lib / 10001.0), rmse_gen = std::sqrt(sq_gen / 10001.0);
   EXPECT_NEAR(rmse_gen, rmse_lib, 1e-3 * rmse_lib);
   std::printf("[ float   ] tracking RMSE float %.9g vs double library %.9g\n", rmse_gen, rmse_lib);
+}
+
+// The inputs of a short deterministic run: the case-study reference, z a little off it.
+std::vector<ControllerInput> SmoothInputs(int n, double ts) {
+  const ChainedPlant plant{PlantFunction::kCaseStudy, Disturbance::kCaseStudy};
+  std::vector<ControllerInput> inputs(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    ControllerInput& in = inputs[static_cast<size_t>(k)];
+    in.t = k * ts;
+    in.ref = Reference::Sample(plant, in.t, 0.0);
+    const double off[3] = {0.5 * std::sin(in.t), 0.2 - 0.01 * k, 0.3 * std::cos(3.0 * in.t)};
+    for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + off[i];
+  }
+  return inputs;
+}
+
+bool AllFinite(const ControllerOutput& o, const ControllerState& s) {
+  bool ok = std::isfinite(o.u[0]) && std::isfinite(o.u[1]) && std::isfinite(o.fhat) && std::isfinite(s.uc) &&
+            std::isfinite(s.e3_hat) && std::isfinite(s.sigma1_dot);
+  for (double w : s.wbar) ok = ok && std::isfinite(w);
+  for (double w : s.wlow) ok = ok && std::isfinite(w);
+  return ok;
+}
+
+// A NaN / infinite measurement or reference is reported by the step's status and replaced by the last finite
+// sample: the faulty run equals, bit for bit, a clean run fed those held samples, and its state stays finite.
+// Before any finite sample the step outputs 0 and leaves the state as NAME_init set it.
+TEST(DeployControllerC, NonFiniteInputsAreHeldAndNeverReachTheState) {
+  const Variant& v = FindVariant("default");
+  ASSERT_TRUE(v.config.parts.adaptation && v.config.parts.estimator);
+  Compiled& c = CompiledVariant(v);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const int n = 60;
+  const std::vector<ControllerInput> clean = SmoothInputs(n, v.config.ts);
+  std::vector<ControllerInput> faulty = clean, held = clean;
+  // (step, what breaks, the status bits expected)
+  faulty[20].z[1] = nan;
+  faulty[30].ref.ud[0] = inf;
+  faulty[35].z[2] = -inf;
+  faulty[35].ref.zd[0] = nan;
+  faulty[36].z[0] = nan;  // two in a row: both hold step 34's measurement
+  faulty[40].ref.zd_dot[2] = nan;
+  const std::map<int, int> expected_status = {{20, 1}, {30, 2}, {35, 3}, {36, 1}, {40, 2}};
+  // The same run with the held samples written in: what the faulty run must equal.
+  std::copy(clean[19].z, clean[19].z + 3, held[20].z);
+  std::copy(clean[34].z, clean[34].z + 3, held[35].z);
+  std::copy(clean[34].z, clean[34].z + 3, held[36].z);
+  held[30].ref = clean[29].ref;
+  held[35].ref = clean[34].ref;
+  held[40].ref = clean[39].ref;
+
+  std::vector<ControllerOutput> out_faulty, out_held;
+  std::vector<ControllerState> state_faulty, state_held;
+  c.lib->Init();
+  for (int k = 0; k < n; ++k) {
+    out_faulty.push_back(c.lib->Step(faulty[static_cast<size_t>(k)]));
+    const auto it = expected_status.find(k);
+    EXPECT_EQ(c.lib->last_status(), it == expected_status.end() ? 0 : it->second) << "step " << k;
+    state_faulty.push_back(c.lib->GetState());
+    EXPECT_TRUE(AllFinite(out_faulty.back(), state_faulty.back())) << "step " << k;
+  }
+  c.lib->Init();
+  for (int k = 0; k < n; ++k) {
+    out_held.push_back(c.lib->Step(held[static_cast<size_t>(k)]));
+    EXPECT_EQ(c.lib->last_status(), 0);
+    state_held.push_back(c.lib->GetState());
+  }
+  for (int k = 0; k < n; ++k) {
+    std::string bad;
+    EXPECT_EQ(CompareOutputs(out_faulty[static_cast<size_t>(k)], out_held[static_cast<size_t>(k)], &bad), 0.0)
+        << "step " << k << ": " << bad;
+    EXPECT_EQ(CompareStates(state_faulty[static_cast<size_t>(k)], state_held[static_cast<size_t>(k)], &bad), 0.0)
+        << "step " << k << ": " << bad;
+  }
+
+  // A NaN before any finite sample: u = 0, the state is NAME_init's.
+  c.lib->Init();
+  const ControllerState initial = c.lib->GetState();
+  ControllerInput first = clean[0];
+  first.z[0] = nan;
+  const ControllerOutput o = c.lib->Step(first);
+  EXPECT_EQ(c.lib->last_status(), 1);
+  EXPECT_EQ(o.u[0], 0.0);
+  EXPECT_EQ(o.u[1], 0.0);
+  std::string bad;
+  EXPECT_EQ(CompareStates(c.lib->GetState(), initial, &bad), 0.0) << bad;
+}
+
+// The saturation limit: the config's value as NAME_U_MAX_DEFAULT in the header, state.u_max at run time.
+TEST(DeployControllerC, SaturationLimitIsInTheHeaderAndSettableAtRunTime) {
+  const Variant& v = FindVariant("default");
+  ASSERT_TRUE(v.config.parts.saturation);
+  Compiled& c = CompiledVariant(v);
+  const std::string define = "#define ctrl_default_U_MAX_DEFAULT ";
+  const size_t at = c.code.header.find(define);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(std::strtod(c.code.header.c_str() + at + define.size(), nullptr), v.config.u_max);
+  EXPECT_EQ(c.code.implementation.find("U_MAX "), std::string::npos);  // no second copy in the .c
+  // Far off the reference the default gains ask for more than any limit used here.
+  ControllerInput in = SmoothInputs(1, v.config.ts)[0];
+  for (double& z : in.z) z += 50.0;
+  for (const double limit : {v.config.u_max, 0.25, 3.0}) {
+    c.lib->Init();
+    if (limit != v.config.u_max) c.lib->SetSaturationLimit(limit);
+    const ControllerOutput out = c.lib->Step(in);
+    EXPECT_TRUE(out.saturated) << limit;
+    EXPECT_EQ(std::max(std::fabs(out.u[0]), std::fabs(out.u[1])), limit);
+  }
 }
 
 }  // namespace

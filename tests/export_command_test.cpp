@@ -78,7 +78,7 @@ TEST_F(ExportCommandTest, WritesTheParameterFileAndTheGeneratorsCode) {
   const CCode expected = GenerateControllerC(pf.controller, options);
   EXPECT_EQ(source, expected.Source());
   EXPECT_NE(header.find("tuned with tuning/example.yaml, seed 3, cost 0.987"), std::string::npos) << header;
-  EXPECT_NE(header.find("void robot_step(robot_state* state, robot_real t, const robot_real z[3]"), std::string::npos);
+  EXPECT_NE(header.find("int robot_step(robot_state* state, robot_real t, const robot_real z[3]"), std::string::npos);
   // And it builds as a deployment would build it.
   CompileCObject(CToolchain(), Path("out/robot.c"), Path("out/robot.o"));
 }

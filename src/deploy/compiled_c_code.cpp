@@ -50,7 +50,7 @@ constexpr const char* kControllerAdapter = R"C(
 void t3tune_adapter_init(void);
 void t3tune_adapter_set_state(const double* s, int started, const double* wbar, const double* wlow);
 void t3tune_adapter_get_state(double* s, int* started, double* wbar, double* wlow);
-void t3tune_adapter_step(double t, const double* z, const double* r, double* out, int* saturated);
+int t3tune_adapter_step(double t, const double* z, const double* r, double* out, int* saturated);
 void t3tune_adapter_replay(const double* in, int n, double* u);
 
 static @P@_state adapter_state;
@@ -97,14 +97,14 @@ static void adapter_reference(const double* r, @P@_reference* ref) {
   for (i = 0; i < 2; ++i) ref->ud_dot[i] = (t3tune_adapter_real)r[8 + i];
 }
 
-void t3tune_adapter_step(double t, const double* z, const double* r, double* out, int* saturated) {
+int t3tune_adapter_step(double t, const double* z, const double* r, double* out, int* saturated) {
   @P@_reference ref;
   @P@_output o;
   t3tune_adapter_real zz[3], u[2];
-  int i;
+  int i, status;
   for (i = 0; i < 3; ++i) zz[i] = (t3tune_adapter_real)z[i];
   adapter_reference(r, &ref);
-  @P@_step(&adapter_state, (t3tune_adapter_real)t, zz, &ref, u, &o);
+  status = @P@_step(&adapter_state, (t3tune_adapter_real)t, zz, &ref, u, &o);
   for (i = 0; i < 2; ++i) {
     out[i] = o.u[i];
     out[2 + i] = o.u_ff[i];
@@ -117,7 +117,10 @@ void t3tune_adapter_step(double t, const double* z, const double* r, double* out
   out[13] = o.sigma1_dot;
   out[14] = o.kappa;
   *saturated = o.saturated;
+  return status;
 }
+
+void t3tune_adapter_set_u_max(double u_max) { adapter_state.u_max = (t3tune_adapter_real)u_max; }
 
 void t3tune_adapter_replay(const double* in, int n, double* u_out) {
   int k, i;
@@ -156,7 +159,8 @@ struct CompiledCCode::Functions {
   void (*init)(void) = nullptr;
   void (*set_state)(const double*, int, const double*, const double*) = nullptr;
   void (*get_state)(double*, int*, double*, double*) = nullptr;
-  void (*step)(double, const double*, const double*, double*, int*) = nullptr;
+  int (*step)(double, const double*, const double*, double*, int*) = nullptr;
+  void (*set_u_max)(double) = nullptr;
   void (*replay)(const double*, int, double*) = nullptr;
 };
 
@@ -183,7 +187,11 @@ CompiledCCode::CompiledCCode(const CCode& code, const CToolchain& toolchain)
     fn_->set_state = Lookup<decltype(Fn::set_state)>(*lib_, "t3tune_adapter_set_state");
     fn_->get_state = Lookup<decltype(Fn::get_state)>(*lib_, "t3tune_adapter_get_state");
     fn_->step = Lookup<decltype(Fn::step)>(*lib_, "t3tune_adapter_step");
+    fn_->set_u_max = Lookup<decltype(Fn::set_u_max)>(*lib_, "t3tune_adapter_set_u_max");
     fn_->replay = Lookup<decltype(Fn::replay)>(*lib_, "t3tune_adapter_replay");
+    // NAME_init once, so a caller that only sets the ControllerState fields (SetState) still has the fields
+    // beyond them (the saturation limit, the held inputs) as a deployment would.
+    fn_->init();
   }
   num_inputs_ = fn_->num_inputs();
   num_rules_ = fn_->num_rules();
@@ -241,7 +249,7 @@ ControllerOutput CompiledCCode::Step(const ControllerInput& in) {
                           r.zd_dot[2], r.ud[0],     r.ud[1], r.ud_dot[0], r.ud_dot[1]};
   double o[15];
   int saturated = 0;
-  fn_->step(in.t, in.z, ref, o, &saturated);
+  last_status_ = fn_->step(in.t, in.z, ref, o, &saturated);
   ControllerOutput out;
   for (int i = 0; i < 2; ++i) {
     out.u[i] = o[i];
@@ -256,6 +264,11 @@ ControllerOutput CompiledCCode::Step(const ControllerInput& in) {
   out.kappa = o[14];
   out.saturated = saturated != 0;
   return out;
+}
+
+void CompiledCCode::SetSaturationLimit(double u_max) {
+  RequireController();
+  fn_->set_u_max(u_max);
 }
 
 void CompiledCCode::Replay(const double* inputs, int n, double* u) {

@@ -42,7 +42,10 @@ std::string Header(const CEmitter& e, const ControllerConfig& c, const FlsLayout
   s += "#ifndef " + guard + "\n#define " + guard + "\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
   s += e.RealTypedef();
   s += "\n/* The control period [s]: call @P@_step at t = 0, @P@_TS, 2 @P@_TS, ...; u is held in between. */\n";
-  s += "#define @P@_TS " + e.Real(c.ts) + "\n\n";
+  s += "#define @P@_TS " + e.Real(c.ts) + "\n";
+  s += "/* The saturation limit |u_i| <= u_max of the config; @P@_init copies it to state->u_max, which may be set\n"
+       "   at run time (it is read only when the config saturates the inputs). */\n";
+  s += "#define @P@_U_MAX_DEFAULT " + e.Real(c.u_max) + "\n\n";
   s += deploy_internal::FlsHeaderPart(e, layout);
   s += R"C(#define @P@_NUM_RULES @P@_FLS_NUM_RULES
 
@@ -67,6 +70,10 @@ typedef struct {
   @P@_real xi_upper[@P@_NUM_RULES]; /* scratch: the FLS regressor of the current step */
   @P@_real xi_lower[@P@_NUM_RULES];
   int started; /* 0 before the first step */
+  @P@_real z_last[3];        /* the last finite measurement and reference, held when an input is not finite */
+  @P@_reference ref_last;
+  int have_input;            /* 0 until the first finite input */
+  @P@_real u_max;            /* saturation limit, @P@_U_MAX_DEFAULT after @P@_init; may be changed */
 } @P@_state;
 
 /* The parts of one step, for logging. */
@@ -81,11 +88,19 @@ typedef struct {
   int saturated;   /* some channel was clipped */
 } @P@_output;
 
+/* Status of @P@_step (bits). */
+#define @P@_STATUS_OK 0
+#define @P@_STATUS_BAD_MEASUREMENT 1 /* some z[i] was NaN or infinite: the last finite z was used */
+#define @P@_STATUS_BAD_REFERENCE 2   /* some field read of *ref was not finite: the last finite one was used */
+
 void @P@_init(@P@_state* state);
 /* One control period: measured z, the reference sample, the time; writes the inputs to u (and the parts to
-   *parts unless it is NULL). */
-void @P@_step(@P@_state* state, @P@_real t, const @P@_real z[3], const @P@_reference* ref, @P@_real u[2],
-              @P@_output* parts);
+   *parts unless it is NULL). Reads z[0..2], ref->zd[0..2], ref->ud[0..1] and ref->zd_dot[2]; ref->ud_dot and
+   ref->zd_dot[0..1] are not read. Returns @P@_STATUS_OK, or the bits of the non-finite inputs, which were
+   replaced by the last finite sample (before any finite sample: u = 0 and the state is unchanged), so the
+   adapted consequents and every other state stay finite. */
+int @P@_step(@P@_state* state, @P@_real t, const @P@_real z[3], const @P@_reference* ref, @P@_real u[2],
+             @P@_output* parts);
 )C";
   s += "\n#ifdef __cplusplus\n}\n#endif\n\n#endif /* " + guard + " */\n";
   return e.Expand(s);
@@ -109,7 +124,6 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
          ControllerGainInfo()[i].name + " */\n";
   }
   s += "};\n";
-  s += "#define @P@_U_MAX " + e.Real(c.u_max) + "\n";
   const ControllerParts& p = c.parts;
   s += "/* Composition (ControllerConfig). */\n";
   s += Switch("FEEDFORWARD", p.feedforward, "parts.feedforward");

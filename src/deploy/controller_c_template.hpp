@@ -8,7 +8,7 @@
 //
 // "@P@" is replaced by the code's name; "@FLS_INPUTS@" by the assignments of the estimator's inputs
 // (x[i] = e1, ...). The gains table @P@_gains, the @P@_G_* indices, the @P@_CFG_* switches, @P@_TS,
-// @P@_U_MAX and the initial consequents are emitted by controller_c_generator.cpp just before it.
+// and the initial consequents are emitted by controller_c_generator.cpp just before it.
 #pragma once
 
 namespace t3tune {
@@ -25,6 +25,22 @@ static @P@_real @P@_sig_pow(@P@_real x, @P@_real p) {
 
 static @P@_real @P@_clamp(@P@_real x, @P@_real lo, @P@_real hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
+/* Finite (not NaN, not +-inf) without libm: NaN != NaN, and inf - inf is NaN. */
+static int @P@_finite(@P@_real x) { return x == x && x - x == @P@_C(0.0); }
+
+/* The status bits of the inputs @P@_step reads: z[0..2]; ref->zd[0..2], ref->ud[0..1], ref->zd_dot[2]. */
+static int @P@_input_status(const @P@_real z[3], const @P@_reference* ref) {
+  int status = @P@_STATUS_OK, i;
+  for (i = 0; i < 3; ++i) {
+    if (!@P@_finite(z[i])) status |= @P@_STATUS_BAD_MEASUREMENT;
+    if (!@P@_finite(ref->zd[i])) status |= @P@_STATUS_BAD_REFERENCE;
+  }
+  if (!@P@_finite(ref->ud[0]) || !@P@_finite(ref->ud[1]) || !@P@_finite(ref->zd_dot[2])) {
+    status |= @P@_STATUS_BAD_REFERENCE;
+  }
+  return status;
+}
+
 void @P@_init(@P@_state* st) {
   const @P@_real* g = @P@_gains;
   int l;
@@ -32,6 +48,8 @@ void @P@_init(@P@_state* st) {
   st->sigma1_prev = st->sigma1_dot = st->zeta_prev = st->e3_hat = @P@_C(0.0);
   st->u_prev[0] = st->u_prev[1] = @P@_C(0.0);
   st->started = 0;
+  st->have_input = 0;
+  st->u_max = @P@_U_MAX_DEFAULT;
   for (l = 0; l < @P@_NUM_RULES; ++l) {
     st->wbar[l] = @P@_initial_upper_rules[l];
     st->wlow[l] = @P@_initial_lower_rules[l];
@@ -39,9 +57,12 @@ void @P@_init(@P@_state* st) {
   }
 }
 
-void @P@_step(@P@_state* st, @P@_real t, const @P@_real z[3], const @P@_reference* ref, @P@_real u_out[2],
-              @P@_output* parts) {
+int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_reference* ref_in, @P@_real u_out[2],
+             @P@_output* parts) {
   const @P@_real* g = @P@_gains;
+  const @P@_real* z = z_in;
+  const @P@_reference* ref = ref_in;
+  const int status = @P@_input_status(z_in, ref_in);
   const @P@_real ts = @P@_TS;
   @P@_output out;
   @P@_real e1, e2, e3, z2, u1d, u2d, c1, c2, c3, sigma1, delta_hat, sigma1_dot, pe1, pe2, pe3, delta, r_sm;
@@ -52,6 +73,21 @@ void @P@_step(@P@_state* st, @P@_real t, const @P@_real z[3], const @P@_referenc
   for (i = 0; i < 2; ++i) out.u[i] = out.u_ff[i] = out.u_op[i] = out.u_c[i] = @P@_C(0.0);
   out.fhat = out.sigma1 = out.sigma1_dot = out.kappa = @P@_C(0.0);
   out.saturated = 0;
+
+  /* A non-finite input never reaches the state: the step runs on the last finite sample (measurement and
+     reference as a whole); before any finite sample it outputs u = 0 and changes nothing. */
+  if (status != @P@_STATUS_OK) {
+    if (!st->have_input) {
+      u_out[0] = u_out[1] = @P@_C(0.0);
+      if (parts != NULL) *parts = out;
+      return status;
+    }
+    if (status & @P@_STATUS_BAD_MEASUREMENT) z = st->z_last;
+    if (status & @P@_STATUS_BAD_REFERENCE) ref = &st->ref_last;
+  }
+  for (i = 0; i < 3; ++i) st->z_last[i] = z[i];
+  st->ref_last = *ref;
+  st->have_input = 1;
 
   e1 = z[0] - ref->zd[0];
   e2 = z[1] - ref->zd[1];
@@ -140,7 +176,7 @@ void @P@_step(@P@_state* st, @P@_real t, const @P@_real z[3], const @P@_referenc
   for (i = 0; i < 2; ++i) {
     @P@_real u = out.u_ff[i] + out.u_op[i] + out.u_c[i];
     if (@P@_CFG_SATURATION) {
-      const @P@_real lim = @P@_U_MAX;
+      const @P@_real lim = st->u_max;
       clipped[i] = u > lim || u < -lim;
       u = @P@_clamp(u, -lim, lim);
     }
@@ -190,6 +226,7 @@ void @P@_step(@P@_state* st, @P@_real t, const @P@_real z[3], const @P@_referenc
   u_out[0] = out.u[0];
   u_out[1] = out.u[1];
   if (parts != NULL) *parts = out;
+  return status;
 }
 )C";
 

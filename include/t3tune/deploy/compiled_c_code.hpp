@@ -47,6 +47,8 @@ class CompiledCCode {
   void SetState(const ControllerState& s);    // every field of ControllerState (wbar/wlow of num_rules())
   ControllerState GetState() const;
   ControllerOutput Step(const ControllerInput& in);  // NAME_step with its parts
+  int last_status() const { return last_status_; }   // what NAME_step returned last (NAME_STATUS_* bits)
+  void SetSaturationLimit(double u_max);              // state.u_max = u_max (after Init)
   // NAME_init, then n steps of NAME_step (parts NULL) inside the C code, writing u (n x 2): the generated code
   // timed on its own.
   void Replay(const double* inputs, int n, double* u);
@@ -61,6 +63,7 @@ class CompiledCCode {
   std::string object_path_, source_path_;
   int num_inputs_ = 0, num_rules_ = 0;
   bool has_controller_ = false;
+  int last_status_ = 0;
 };
 
 }  // namespace t3tune
