@@ -4,6 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
@@ -32,6 +34,7 @@ struct CompareOptions {
 };
 
 void RunCompare(const CompareOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   Table2Options t;
   ControllerPreset preset;
   if (!StringToControllerPreset(o.preset, &preset)) {
@@ -96,7 +99,7 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--log", opts->log_path, "Identification log (CSV with t, e1, e3, F_true ...); default: generated");
   cmd->add_option("--log-seed", opts->log_seed, "Seed of the generated identification log")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per cell")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--threads", opts->threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 1024));
+  AddThreadsOption(cmd, &opts->threads, "OpenMP threads (default: all cores)");
   cmd->add_option("--preset", opts->preset, "Controller preset of the common gains: default or paper")
       ->capture_default_str();
   cmd->add_option("--gains", opts->gains, "common (one untuned set) and/or tuned (re-tuned per type)")

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "workflows/export_job.hpp"
 
@@ -13,6 +14,7 @@ namespace t3tune::app {
 namespace {
 
 void RunExport(const ExportRequest& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   const ExportJob job = RunExportJob(o);
   const ControllerConfig& c = job.parameters.controller;
   std::printf("t3tune export: preset %s, estimator %s with %d inputs and %d rules, Ts = %s s, %s precision\n",

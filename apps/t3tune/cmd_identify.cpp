@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "workflows/figure.hpp"
@@ -106,6 +108,8 @@ void RunSelect(IdentifyCommandOptions& o, IdentifyOptions identify, const IdentL
 }
 
 void RunIdentify(IdentifyCommandOptions o) {
+  CheckOutputFile(o.out_path, "--out");
+  if (!o.report_path.empty()) CheckOutputFile(o.report_path, "--report");
   IdentifyOptions options = o.choices.Resolve();
   std::string why;
   const bool bootstrap = o.bootstrap.num_models != -1;
@@ -173,8 +177,7 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--loss", o->choices.loss, "Robust loss: none, huber, cauchy, soft_l1")->capture_default_str();
   cmd->add_option("--loss-scale", o->choices.identify.loss_scale, "Robust loss scale (units of y)")
       ->capture_default_str();
-  cmd->add_option("--threads", o->choices.identify.num_threads, "Threads (Ceres and the variable-projection loop)")
-      ->capture_default_str();
+  AddThreadsOption(cmd, &o->choices.identify.num_threads, "Threads (Ceres and the variable-projection loop; default 1)");
   cmd->add_option("--derivatives", o->choices.derivatives,
                   "Jacobian: analytic (hand-derived shape gradient), automatic (ceres::Jet) or numeric "
                   "(forward differences); output error uses Jets for analytic and automatic")

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
@@ -19,6 +20,7 @@ struct SimulateOptions {
 };
 
 void RunSimulate(const SimulateOptions& o) {
+  CheckOutputDirectory(o.out_dir, "--out");
   ControllerPreset preset = ControllerPreset::kDefault;
   const bool has_preset = !o.preset.empty();
   if (has_preset && !StringToControllerPreset(o.preset, &preset)) {

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "cli_checks.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/scenario_executor.hpp"
@@ -36,6 +38,7 @@ extern "C" void OnSigint(int) {
 }
 
 void RunTune(const TuneCliOptions& o) {
+  CheckOutputDirectory(o.overrides.out_dir, "--out");
   const std::string spec_path = o.spec_path.empty() ? DefaultTuneSpecPath() : o.spec_path;
   const TuningSpec spec = ReadTuningSpec(spec_path, o.config_path);
   TuneOverrides overrides = o.overrides;
@@ -104,7 +107,7 @@ void AddTuneCommand(CLI::App& app) {
   cmd->add_option("--config", opts->config_path, "Base simulation config (YAML); overrides the spec's config:");
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
   cmd->add_option("--out", opts->overrides.out_dir, "Output directory")->required();
-  cmd->add_option("--threads", opts->overrides.threads, "Threads for the rollouts, per MPI rank (default: all cores)")
+  AddThreadsOption(cmd, &opts->overrides.threads, "Threads for the rollouts, per MPI rank (default: all cores)");
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opts->overrides.seed, "Seed of the start design and the stochastic algorithms")
       ->check(CLI::NonNegativeNumber);

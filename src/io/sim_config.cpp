@@ -7,10 +7,12 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 #include "t3tune/dynamics/path_reference.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "t3tune/io/scenario_registry.hpp"
 #include "t3tune/io/yaml_node.hpp"
+#include "yaml_document.hpp"
 
 namespace t3tune {
 namespace {
@@ -169,12 +171,7 @@ SimConfig DefaultSimConfig(ControllerPreset preset) {
 
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
                          const ControllerPreset* preset_override) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlDocument(yaml_text, source);
   SimConfig c = DefaultSimConfig(preset_override != nullptr ? *preset_override : ControllerPreset::kDefault);
   if (root.IsNull()) return c;
   const Node top{root, "", source};

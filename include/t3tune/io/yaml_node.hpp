@@ -18,6 +18,7 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 
 namespace t3tune {
 
@@ -31,7 +32,7 @@ struct YamlNode {
   void CheckKeys(const std::set<std::string>& allowed) const {
     if (!node.IsMap()) Fail("expected a mapping");
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyForMessage(kv.first.Scalar());  // LoadYamlDocument: keys are scalars
       if (allowed.count(key) == 0) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
