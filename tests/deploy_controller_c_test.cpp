@@ -542,12 +542,13 @@ TEST(DeployControllerC, FloatPrecisionCompilesAndClosesTheLoop) {
 
 // The inputs of a short deterministic run: the case-study reference, z a little off it.
 std::vector<ControllerInput> SmoothInputs(int n, double ts) {
-  const ChainedPlant plant{PlantFunction::kCaseStudy, Disturbance::kCaseStudy};
+  const UnknownDynamics& plant = *CaseStudyPlant();
+  const double z3d = 0.0;
   std::vector<ControllerInput> inputs(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     ControllerInput& in = inputs[static_cast<size_t>(k)];
     in.t = k * ts;
-    in.ref = Reference::Sample(plant, in.t, 0.0);
+    in.ref = CaseStudyReferencePtr()->Sample(in.t, &z3d, plant);
     const double off[3] = {0.5 * std::sin(in.t), 0.2 - 0.01 * k, 0.3 * std::cos(3.0 * in.t)};
     for (int i = 0; i < 3; ++i) in.z[i] = in.ref.zd[i] + off[i];
   }

@@ -19,14 +19,14 @@ struct Documented {
 // docs/results.md, "Table 2 in closed loop" (common gains).
 const Documented kRows[] = {
     {NoiseKind::kProcess, 0.0, FlsType::kT1, 0.1698, 0.0365, 1.0029, 0.0193},
-    {NoiseKind::kProcess, 0.0, FlsType::kT2, 0.2193, 0.0562, 1.0117, 0.0229},
-    {NoiseKind::kProcess, 0.0, FlsType::kT3, 0.1938, 0.0472, 1.0029, 0.0202},
+    {NoiseKind::kProcess, 0.0, FlsType::kT2, 0.1146, 0.0266, 1.0077, 0.0196},
+    {NoiseKind::kProcess, 0.0, FlsType::kT3, 0.1146, 0.0266, 1.0077, 0.0196},
     {NoiseKind::kProcess, 0.1, FlsType::kT1, 2.0875, 0.0675, 1.0314, 0.0570},
-    {NoiseKind::kProcess, 0.1, FlsType::kT2, 1.1737, 0.1452, 1.0609, 0.0660},
-    {NoiseKind::kProcess, 0.1, FlsType::kT3, 1.0406, 0.0505, 1.0418, 0.0582},
+    {NoiseKind::kProcess, 0.1, FlsType::kT2, 1.4566, 0.0703, 1.0377, 0.0624},
+    {NoiseKind::kProcess, 0.1, FlsType::kT3, 1.4566, 0.0703, 1.0377, 0.0624},
     {NoiseKind::kMeasurement, 1e-6, FlsType::kT1, 6.0019, 0.0789, 0.9997, 0.0195},
-    {NoiseKind::kMeasurement, 1e-6, FlsType::kT2, 0.4702, 0.0251, 1.0185, 0.0226},
-    {NoiseKind::kMeasurement, 1e-6, FlsType::kT3, 0.5913, 0.0230, 1.0062, 0.0203},
+    {NoiseKind::kMeasurement, 1e-6, FlsType::kT2, 3.4498, 0.0369, 1.0068, 0.0196},
+    {NoiseKind::kMeasurement, 1e-6, FlsType::kT3, 3.4498, 0.0369, 1.0068, 0.0196},
 };
 
 TEST(Table2DocumentedNumbers, CellsRankingsAndSignificance) {
@@ -50,31 +50,25 @@ TEST(Table2DocumentedNumbers, CellsRankingsAndSignificance) {
     EXPECT_EQ(c->diverged, 0) << where;
   }
   auto cell = [&](NoiseKind k, double q, FlsType t) { return r.Find(Table2Gains::kCommon, k, q, t); };
-  // No noise: T1, T2, T3 do not differ significantly in estimation (p 0.26 for T2 vs T1, 0.60 for T3 vs T2).
-  EXPECT_GT(cell(NoiseKind::kProcess, 0.0, FlsType::kT2)->estimation_test.p_value, 0.05);
-  EXPECT_GT(cell(NoiseKind::kProcess, 0.0, FlsType::kT3)->estimation_test.p_value, 0.05);
-  // Process noise q = 0.1 (reading (b) of the paper's 0.1): T3 < T2 < T1, both steps significant.
-  const Table2Cell* p1 = cell(NoiseKind::kProcess, 0.1, FlsType::kT1);
-  const Table2Cell* p2 = cell(NoiseKind::kProcess, 0.1, FlsType::kT2);
-  const Table2Cell* p3 = cell(NoiseKind::kProcess, 0.1, FlsType::kT3);
-  EXPECT_LT(p2->estimation_test.p_value, 0.05);
-  EXPECT_LT(p3->estimation_test.p_value, 0.05);
-  EXPECT_LT(p3->estimation.summary.mean, p2->estimation.summary.mean);
-  EXPECT_LT(p2->estimation.summary.mean, p1->estimation.summary.mean);
-  // Measurement noise r = 1e-6: T2 best; T2 < T1 and T2 < T3, both significant.
-  const Table2Cell* m1 = cell(NoiseKind::kMeasurement, 1e-6, FlsType::kT1);
-  const Table2Cell* m2 = cell(NoiseKind::kMeasurement, 1e-6, FlsType::kT2);
-  const Table2Cell* m3 = cell(NoiseKind::kMeasurement, 1e-6, FlsType::kT3);
-  EXPECT_LT(m2->estimation_test.p_value, 0.05);
-  EXPECT_LT(m3->estimation_test.p_value, 0.05);
-  EXPECT_LT(m2->estimation.summary.mean, m1->estimation.summary.mean);
-  EXPECT_LT(m2->estimation.summary.mean, m3->estimation.summary.mean);
-  // After the first 2 s the estimate 0 is better than every identified FLS without noise (the e1 term of F
-  // cancels most of d on the tracked trajectory; docs/results.md).
-  for (FlsType t : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
-    const Table2Cell* c = cell(NoiseKind::kProcess, 0.0, t);
-    EXPECT_LT(c->trivial_late.summary.mean, c->estimation_late.summary.mean) << FlsTypeToString(t);
+  // Identification is nested (T2 starts from the fitted T1, T3 from the fitted T2, each keeping the better of
+  // its fit and its start): on this log the T3 stage keeps its T2 start, so T3 and T2 are the same model and
+  // their paired test is p = 1. T2 is better than T1 in every cell, significantly.
+  for (const auto& [kind, q] : {std::pair<NoiseKind, double>{NoiseKind::kProcess, 0.0}, {NoiseKind::kProcess, 0.1},
+                                 {NoiseKind::kMeasurement, 1e-6}}) {
+    const Table2Cell* c1 = cell(kind, q, FlsType::kT1);
+    const Table2Cell* c2 = cell(kind, q, FlsType::kT2);
+    const Table2Cell* c3 = cell(kind, q, FlsType::kT3);
+    EXPECT_LT(c2->estimation_test.p_value, 0.05) << q;
+    EXPECT_LT(c2->estimation.summary.mean, c1->estimation.summary.mean) << q;
+    EXPECT_EQ(c3->estimation.summary.mean, c2->estimation.summary.mean) << q;
+    EXPECT_GT(c3->estimation_test.p_value, 0.05) << q;
   }
+  // After the first 2 s without noise the estimate 0 beats T1 (the e1 term of F cancels most of d on the tracked
+  // trajectory), but not the nested T2 / T3 (docs/results.md).
+  const Table2Cell* t1 = cell(NoiseKind::kProcess, 0.0, FlsType::kT1);
+  const Table2Cell* t2 = cell(NoiseKind::kProcess, 0.0, FlsType::kT2);
+  EXPECT_LT(t1->trivial_late.summary.mean, t1->estimation_late.summary.mean);
+  EXPECT_GT(t2->trivial_late.summary.mean, t2->estimation_late.summary.mean);
 }
 
 }  // namespace

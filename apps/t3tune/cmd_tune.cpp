@@ -108,7 +108,6 @@ void AddTuneCommand(CLI::App& app) {
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
   cmd->add_option("--out", opts->overrides.out_dir, "Output directory")->required();
   AddThreadsOption(cmd, &opts->overrides.threads, "Threads for the rollouts, per MPI rank (default: all cores)");
-      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opts->overrides.seed, "Seed of the start design and the stochastic algorithms")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-evaluations", opts->overrides.max_evaluations, "Evaluation budget (overrides the spec)")
