@@ -1,6 +1,8 @@
 // The main job end to end on a reduced budget: every artefact exists and parses, and tuning improved the cost.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +26,8 @@ bool IsPng(const fs::path& p) {
 }
 
 TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
-  const fs::path dir = fs::temp_directory_path() / "t3tune_main_job_test";
+  // One directory per process: two runs of the suite at once (two checkouts, CI beside a developer) never share it.
+  const fs::path dir = fs::temp_directory_path() / ("t3tune_main_job_test_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const std::string cmd = std::string(T3TUNE_BINARY) + " run --out " + dir.string() +
                           " --evaluations 25 --seeds 2 > " + (dir.string() + ".stdout") + " 2>&1";
