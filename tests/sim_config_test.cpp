@@ -98,5 +98,18 @@ TEST(SimConfig, GainsJson) {
   }
 }
 
+// Noise as an intensity (a PSD, independent of ts): the per-sample variance is intensity / ts, whatever the
+// order of the keys; variance and intensity together are refused.
+TEST(SimConfig, NoiseIntensityIsVariancePerTs) {
+  const SimConfig c = ParseSimConfig(
+      "scenario:\n  process_noise: {intensity: 0.1, seed: 4}\n  measurement_noise: {intensity: 1.0e-6}\n"
+      "  ts: 0.002\n  t_final: 1\n", "c.yaml", "");
+  EXPECT_DOUBLE_EQ(c.scenario.process_noise_variance, 0.1 / 0.002);
+  EXPECT_DOUBLE_EQ(c.scenario.measurement_noise_variance, 1e-6 / 0.002);
+  EXPECT_EQ(c.scenario.process_seed, 4u);
+  EXPECT_EQ(ErrorOf("scenario: {process_noise: {variance: 0.1, intensity: 0.1}}"),
+            "c.yaml: scenario.process_noise: give variance or intensity, not both");
+}
+
 }  // namespace
 }  // namespace t3tune

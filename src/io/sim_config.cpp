@@ -19,9 +19,13 @@ namespace {
 
 using Node = YamlNode;
 
-void ReadNoise(const Node& n, double* variance, std::uint64_t* seed) {
-  n.CheckKeys({"variance", "seed"});
+// A noise block: `variance` per sample, or `intensity` (a power spectral density, independent of ts: the
+// per-sample variance is intensity / ts, converted once ts is known; *intensity < 0 when not given).
+void ReadNoise(const Node& n, double* variance, double* intensity, std::uint64_t* seed) {
+  n.CheckKeys({"variance", "intensity", "seed"});
+  if (n.node["variance"] && n.node["intensity"]) n.Fail("give variance or intensity, not both");
   ForKey(n, "variance", [&](const Node& c) { *variance = c.NonNegative(); });
+  ForKey(n, "intensity", [&](const Node& c) { *intensity = c.NonNegative(); });
   ForKey(n, "seed", [&](const Node& c) { *seed = c.Seed(); });
 }
 
@@ -65,9 +69,13 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
       s->actuator_time_constant[i] = tau[i];
     }
   });
-  ForKey(n, "process_noise", [&](const Node& c) { ReadNoise(c, &s->process_noise_variance, &s->process_seed); });
+  double process_intensity = -1.0, measurement_intensity = -1.0;
+  ForKey(n, "process_noise",
+         [&](const Node& c) { ReadNoise(c, &s->process_noise_variance, &process_intensity, &s->process_seed); });
   ForKey(n, "measurement_noise",
-         [&](const Node& c) { ReadNoise(c, &s->measurement_noise_variance, &s->measurement_seed); });
+         [&](const Node& c) {
+           ReadNoise(c, &s->measurement_noise_variance, &measurement_intensity, &s->measurement_seed);
+         });
   ForKey(n, "t_final", [&](const Node& c) { s->t_final = c.Positive(); });
   ForKey(n, "ts", [&](const Node& c) { s->ts = c.Positive(); });
   ForKey(n, "dt", [&](const Node& c) { s->dt = c.Positive(); });
@@ -78,6 +86,9 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
     ForKey(c, "atol", [&](const Node& v) { s->cvode_atol = v.Positive(); });
   });
   ForKey(n, "divergence_bound", [&](const Node& c) { s->divergence_bound = c.Positive(); });
+  // Process noise is held over each ts and measurement noise averaged over it: both have variance q / ts.
+  if (process_intensity >= 0.0) s->process_noise_variance = process_intensity / s->ts;
+  if (measurement_intensity >= 0.0) s->measurement_noise_variance = measurement_intensity / s->ts;
   std::string why;
   if (!s->IsValid(&why)) n.Fail(why);
   // A path must stay away from its chart's singularity over the whole horizon (checked now, not mid-tuning).
