@@ -106,6 +106,28 @@ TEST(ScenarioCli, SimulateWritesThePoseAndAcceptsEveryKind) {
   EXPECT_NE(header.find(",x,y,theta,v,omega,xd,yd,thetad"), std::string::npos) << header;
 }
 
+// A tuned result carries its scenario through export: simulate --params on the parameter file (no config)
+// runs the lane change on the formula plant it was tuned on, not the case study.
+TEST(ScenarioCli, TunedScenarioTravelsThroughExportToSimulate) {
+  const std::string dir = Dir();
+  const std::string spec = std::string(T3TUNE_SOURCE_DIR) + "/tuning/lane_change.yaml";
+  std::string err;
+  ASSERT_EQ(RunT3tune("tune --spec " + spec + " --max-evaluations 2 --threads 2 --quiet --out " + dir + "/tune", &err),
+            0) << err;
+  ASSERT_EQ(RunT3tune("export --params " + dir + "/tune/tuned.json --out " + dir + "/export --name lane", &err), 0)
+      << err;
+  for (const std::string params : {dir + "/tune/tuned.json", dir + "/export/lane_params.json"}) {
+    const std::string out = dir + "/sim_" + std::to_string(params.size());
+    ASSERT_EQ(RunT3tune("simulate --params " + params + " --out " + out, &err), 0) << err;
+    std::ifstream f(out + "/summary.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string summary = ss.str();
+    EXPECT_NE(summary.find("\"lane_change\""), std::string::npos) << params;
+    EXPECT_NE(summary.find("0.8*sin(z1)"), std::string::npos) << params;
+  }
+}
+
 // A lane change on a formula plant: tuning lowers the mean cost by at least 30 % from the default gains.
 TEST(ScenarioTuning, LaneChangeOnAnExpressionPlantTunes) {
   TuningSpec spec = ReadTuningSpec(std::string(T3TUNE_SOURCE_DIR) + "/tuning/lane_change.yaml");

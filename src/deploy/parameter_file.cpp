@@ -306,6 +306,11 @@ ParameterFile ParameterFileFromJson(const json& j, const std::string& source) {
   ParameterFile pf;
   pf.provenance = ProvenanceFromJson(j.at("provenance"), source);
   pf.controller = ControllerFromJson(j.at("controller"), j.at("model"), source);
+  if (j.contains("scenario") && !j.at("scenario").is_null()) {
+    if (!j.at("scenario").is_object()) throw InputError::AtKey(source, "scenario", "expected an object (a scenario)");
+    ParseSimConfig(json{{"scenario", j.at("scenario")}}.dump(), source + ": scenario", "");  // its keys checked now
+    pf.scenario = j.at("scenario");
+  }
   return pf;
 }
 
@@ -315,6 +320,7 @@ json ParameterFileToJson(const ParameterFile& pf) {
   j["provenance"] = ProvenanceToJson(pf.provenance);
   j["controller"] = ControllerSettingsToJson(pf.controller);
   j["model"] = ModelToJson(EstimatorModelInUse(pf.controller.estimator));
+  if (!pf.scenario.is_null()) j["scenario"] = pf.scenario;
   return j;
 }
 
@@ -373,10 +379,11 @@ ParameterFile ParameterFileFromTunedJson(const json& j, const std::string& sourc
                      {"cost", tuned.contains("best_cost") ? tuned.at("best_cost") : json(nullptr)},
                      {"source", "t3tune tune (" + StringOr(tuned, "algorithm") + ", config " +
                                     StringOr(tuned, "config") + "), converted from " + source}};
-  const json converted = {{"format", kParameterFileFormat},
+  json converted = {{"format", kParameterFileFormat},
                           {"provenance", provenance},
                           {"controller", controller},
                           {"model", model}};
+  if (j.contains("scenario")) converted["scenario"] = j.at("scenario");  // what it was tuned on
   return ParameterFileFromJson(converted, source);
 }
 

@@ -12,17 +12,16 @@ void ApplySimulateParams(const std::string& params_path, SimConfig* config, bool
 
 void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& params_path, SimConfig* config,
                              bool take_scenario) {
-  const bool has_format = j.is_object() && j.contains("format");
-  const bool tuned = has_format && j.at("format").is_string() && j.at("format").get<std::string>() == kTunedFileFormat;
-  // A tuned result carries the scenario it was tuned on (its first member's plant, reference, start, ts).
-  if (tuned && take_scenario && j.contains("scenario")) {
-    config->scenario = ParseSimConfig(nlohmann::json{{"scenario", j.at("scenario")}}.dump(),
-                                      params_path + ": scenario", "").scenario;
-  }
-  // A document with a "format" replaces the controller, and any other format or version is refused; a plain
-  // {"gains": {...}} object only sets those gains.
-  if (has_format) {
-    config->controller = ParameterFileFromEitherJson(j, params_path).controller;
+  // A document with a "format" (a parameter file or tune's tuned.json) replaces the controller, and any other
+  // format or version is refused; it may carry the scenario it was tuned on, which replaces the scenario when
+  // take_scenario (no config given). A plain {"gains": {...}} object only sets those gains.
+  if (j.is_object() && j.contains("format")) {
+    const ParameterFile pf = ParameterFileFromEitherJson(j, params_path);
+    if (take_scenario && !pf.scenario.is_null()) {
+      config->scenario = ParseSimConfig(nlohmann::json{{"scenario", pf.scenario}}.dump(), params_path + ": scenario",
+                                        "").scenario;
+    }
+    config->controller = pf.controller;
     if (config->controller.ts != config->scenario.ts) {
       throw InputError(params_path + ": controller.ts = " + std::to_string(config->controller.ts) +
                        " differs from the scenario's ts = " + std::to_string(config->scenario.ts));

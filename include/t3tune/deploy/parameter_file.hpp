@@ -55,6 +55,9 @@ struct ParameterProvenance {
 struct ParameterFile {
   ControllerConfig controller;  // composition, gains, ts, u_max, estimator model (initial consequents)
   ParameterProvenance provenance;
+  // Optional: the scenario the parameters were tuned on, in the sim config's `scenario:` format (null when
+  // absent); `simulate --params` runs it when no config is given. Checked when read.
+  nlohmann::json scenario;
 };
 
 // `source` names the text in messages (normally the file path).
