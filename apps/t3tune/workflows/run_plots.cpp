@@ -152,17 +152,22 @@ std::vector<std::string> PlotTrajectories(const std::vector<LabelledTable>& runs
   }
   figure("estimate.png", p);
 
-  // The robot's path in the plane (z1 = x, z3 = y of the chained form) with its reference.
+  // The robot's path in the plane with its reference: the pose columns x, y (xd, yd) of the reference's chart
+  // when the trajectory has them, else z1, z3 (= x, y in the x-chart).
   p.clear();
-  FigurePanel path{"path in the plane: robot (solid) and reference (dashed)", "z1 = x [m]", "z3 = y [m]", {}};
-  FigurePanel start{"path, first " + Fmt(kZoomSeconds) + " s (start: filled circle)", "z1 = x [m]", "z3 = y [m]", {}};
+  const bool has_pose = !runs.empty() && runs.front().table.FindColumn("x") >= 0 && runs.front().table.FindColumn("xd") >= 0;
+  const std::string x_label = has_pose ? "x [m]" : "z1 = x [m]", y_label = has_pose ? "y [m]" : "z3 = y [m]";
+  FigurePanel path{"path in the plane: robot (solid) and reference (dashed)", x_label, y_label, {}};
+  FigurePanel start{"path, first " + Fmt(kZoomSeconds) + " s (start: filled circle)", x_label, y_label, {}};
   int colour = 1;
   for (const LabelledTable& run : runs) {
     const std::string prefix = runs.size() > 1 ? run.label + " " : "";
     const std::vector<double>& t = run.table.Column("t", run.source);
     for (int reference = 0; reference < 2; ++reference) {
-      const std::vector<double>& x = run.table.Column(reference ? "zd1" : "z1", run.source);
-      const std::vector<double>& y = run.table.Column(reference ? "zd3" : "z3", run.source);
+      const std::vector<double>& x = run.table.Column(has_pose ? (reference ? "xd" : "x") : (reference ? "zd1" : "z1"),
+                                                      run.source);
+      const std::vector<double>& y = run.table.Column(has_pose ? (reference ? "yd" : "y") : (reference ? "zd3" : "z3"),
+                                                      run.source);
       FigureSeries all{prefix + (reference ? "reference" : "robot"), x, y}, early{all.title, {}, {}};
       for (size_t k = 0; k < t.size(); ++k) {
         if (t[k] > kZoomSeconds) break;
