@@ -21,17 +21,14 @@
 #include "t3tune/ident/variable_projection_cost.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "ident_helpers.hpp"
 
 namespace t3tune {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
-
-bool Fail(std::string* why, const std::string& m) {
-  if (why != nullptr) *why = m;
-  return false;
-}
+using ident_helpers::Clock;
+using ident_helpers::Fail;
+using ident_helpers::Seconds;
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
   switch (loss) {

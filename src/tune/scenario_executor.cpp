@@ -9,12 +9,7 @@
 #include "mpi_executor.hpp"
 #include "t3tune/core/input_error.hpp"
 
-#ifdef T3TUNE_WITH_OPENMP
-#include <omp.h>
-#define T3TUNE_OMP(directive) _Pragma(#directive)
-#else
-#define T3TUNE_OMP(directive)
-#endif
+#include "openmp_tasks.hpp"
 
 namespace t3tune {
 namespace {

@@ -22,11 +22,7 @@
 
 // The tuner's OpenMP: the starts as tasks (the executor adds each candidate's scenarios as tasks below them).
 // Without OpenMP the same code runs the tasks in place, in order.
-#ifdef T3TUNE_WITH_OPENMP
-#define T3TUNE_OMP(directive) _Pragma(#directive)
-#else
-#define T3TUNE_OMP(directive)
-#endif
+#include "openmp_tasks.hpp"
 
 namespace t3tune {
 namespace {
