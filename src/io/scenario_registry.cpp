@@ -174,7 +174,7 @@ ReferencePtr CaseStudyReferenceFactory(const YamlNode& block, const ScenarioCont
 
 }  // namespace
 
-std::string ScenarioContext::Resolve(const std::string& path) const {
+std::string ResolveAgainst(const std::string& base_dir, const std::string& path) {
   if (path.empty() || path[0] == '/' || base_dir.empty()) return path;
   return base_dir + "/" + path;
 }

@@ -102,11 +102,6 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
   }
 }
 
-std::string Dir(const std::string& base_dir, const std::string& path) {
-  if (path.empty() || path[0] == '/' || base_dir.empty()) return path;
-  return base_dir + "/" + path;
-}
-
 void ReadController(const Node& n, const std::string& base_dir, const ControllerPreset* preset_override,
                     ControllerConfig* c) {
   n.CheckKeys({"preset", "parts", "optimal_inputs", "compensator_channel", "couple_u1", "compensator_zeta",
@@ -147,7 +142,7 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
     c->SetEstimatorModel(DefaultEstimatorModel(type));
   });
   ForKey(n, "estimator_model", [&](const Node& v) {
-    const FlsModel m = ReadModelFile(Dir(base_dir, v.String()));
+    const FlsModel m = ReadModelFile(ResolveAgainst(base_dir, v.String()));
     try {
       c->SetEstimatorModel(m);
     } catch (const InputError& e) {

@@ -25,11 +25,15 @@
 
 namespace t3tune {
 
+// `path` relative to `base_dir` (the directory of the file that names it); absolute paths and an empty base_dir
+// leave it as it is.
+std::string ResolveAgainst(const std::string& base_dir, const std::string& path);
+
 struct ScenarioContext {
   std::string base_dir;                                   // relative file names resolve against it
   Disturbance builtin_disturbance = Disturbance::kCaseStudy;  // `scenario.disturbance`, for the built-ins
   bool disturbance_given = false;
-  std::string Resolve(const std::string& path) const;
+  std::string Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }
 };
 
 using PlantFactory = std::function<PlantPtr(const YamlNode& block, const ScenarioContext& context)>;
