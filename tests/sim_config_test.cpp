@@ -64,23 +64,26 @@ TEST(SimConfig, ReadsEveryKey) {
 
 TEST(SimConfig, ErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf("scenario: {t_final: 1, integrater: rk4}"),
-            "c.yaml: scenario.integrater: unknown key (allowed: actuator_time_constant, cvode, disturbance, "
+            "c.yaml:1: scenario.integrater: unknown key (allowed: actuator_time_constant, cvode, disturbance, "
             "divergence_bound, dt, initial_error, initial_pose, initial_state, integrator, measurement_noise, plant, "
             "process_noise, reference, t_final, ts)");
-  EXPECT_EQ(ErrorOf("scenario: {t_final: ten}"), "c.yaml: scenario.t_final: expected a number, got 'ten'");
-  EXPECT_EQ(ErrorOf("scenario: {t_final: -1}"), "c.yaml: scenario.t_final: -1 out of range (must be > 0)");
+  EXPECT_EQ(ErrorOf("scenario: {t_final: ten}"), "c.yaml:1: scenario.t_final: expected a number, got 'ten'");
+  EXPECT_EQ(ErrorOf("scenario: {t_final: -1}"), "c.yaml:1: scenario.t_final: -1 out of range (must be > 0)");
   EXPECT_EQ(ErrorOf("scenario: {plant: cubic}"),
-            "c.yaml: scenario.plant: 'cubic' is not one of case_study, expression, mild, model, zero");
-  EXPECT_EQ(ErrorOf("scenario: {initial_error: [1, 2]}"), "c.yaml: scenario.initial_error: expected a list of 3 numbers");
+            "c.yaml:1: scenario.plant: 'cubic' is not one of case_study, expression, mild, model, zero");
+  EXPECT_EQ(ErrorOf("scenario: {initial_error: [1, 2]}"), "c.yaml:1: scenario.initial_error: expected a list of 3 numbers");
   EXPECT_EQ(ErrorOf("scenario: {ts: 0.0015, t_final: 3}"),
-            "c.yaml: scenario: Scenario::ts = 0.0015 is not a multiple of dt = 0.001");
+            "c.yaml:1: scenario: Scenario::ts = 0.0015 is not a multiple of dt = 0.001");
   EXPECT_EQ(ErrorOf("controller: {gains: {eta: -2}}"),
-            "c.yaml: controller.gains.eta: gain 'eta' = -2 out of range [1e-06, 1000]");
-  EXPECT_EQ(ErrorOf("controller: {gains: {etta: 1}}"), "c.yaml: controller.gains.etta: unknown gain 'etta'");
+            "c.yaml:1: controller.gains.eta: gain 'eta' = -2 out of range [1e-06, 1000]");
+  EXPECT_EQ(ErrorOf("controller: {gains: {etta: 1}}"), "c.yaml:1: controller.gains.etta: unknown gain 'etta'");
   EXPECT_EQ(ErrorOf("controller: {parts: {optimal: maybe}}"),
-            "c.yaml: controller.parts.optimal: expected true or false, got 'maybe'");
-  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml: controller.preset: 'best' is not one of default, paper");
-  EXPECT_EQ(ErrorOf("simulation: {}"), "c.yaml: simulation: unknown key (allowed: controller, scenario)");
+            "c.yaml:1: controller.parts.optimal: expected true or false, got 'maybe'");
+  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml:1: controller.preset: 'best' is not one of default, paper");
+  EXPECT_EQ(ErrorOf("simulation: {}"), "c.yaml:1: simulation: unknown key (allowed: controller, scenario)");
+  // The line is the offending value's (or key's) own line in the file.
+  EXPECT_EQ(ErrorOf("scenario:\n  t_final: 1\n  ts: abc\n"), "c.yaml:3: scenario.ts: expected a number, got 'abc'");
+  EXPECT_EQ(ErrorOf("scenario:\n  t_final: 1\n\n  integrater: rk4\n").rfind("c.yaml:4: scenario.integrater: unknown key", 0), 0u);
   EXPECT_EQ(ErrorOf("scenario: {t_final: 1}\ncontroller: [1, 2"), "c.yaml:2: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(ErrorOf("controller: {estimator_model: missing.json}").rfind("missing.json", 0), 0u);
 }
@@ -94,7 +97,7 @@ TEST(SimConfig, GainsJson) {
     ApplyGainsJson(nlohmann::json::parse(R"({"gains": {"eta": "big"}})"), "p.json", &g);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "p.json: gains.eta: expected a number");
+    EXPECT_STREQ(e.what(), "p.json: gains.eta: expected a number, got \"big\"");
   }
 }
 
@@ -108,7 +111,7 @@ TEST(SimConfig, NoiseIntensityIsVariancePerTs) {
   EXPECT_DOUBLE_EQ(c.scenario.measurement_noise_variance, 1e-6 / 0.002);
   EXPECT_EQ(c.scenario.process_seed, 4u);
   EXPECT_EQ(ErrorOf("scenario: {process_noise: {variance: 0.1, intensity: 0.1}}"),
-            "c.yaml: scenario.process_noise: give variance or intensity, not both");
+            "c.yaml:1: scenario.process_noise: give variance or intensity, not both");
 }
 
 }  // namespace

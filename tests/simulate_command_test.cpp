@@ -54,7 +54,7 @@ TEST(SimulateCommand, BadInputIsOneLineAndExit2) {
   const std::string dir = testing::TempDir() + "/simulate_bad";
   std::string err;
   EXPECT_EQ(RunT3tune("simulate --config " + kConfigs + "/bad_unknown_key.yaml --out " + dir, &err), 2);
-  EXPECT_EQ(err.rfind("t3tune: error: " + kConfigs + "/bad_unknown_key.yaml: scenario.integrater: unknown key", 0), 0u)
+  EXPECT_EQ(err.rfind("t3tune: error: " + kConfigs + "/bad_unknown_key.yaml:3: scenario.integrater: unknown key", 0), 0u)
       << err;
   EXPECT_EQ(err.find('\n'), err.size() - 1);
   EXPECT_EQ(RunT3tune("simulate --config " + kConfigs + "/bad_gain_range.yaml --out " + dir, &err), 2);

@@ -9,6 +9,8 @@
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "t3tune/core/json_node.hpp"
+#include "t3tune/core/quote.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 
@@ -16,73 +18,6 @@ namespace t3tune {
 namespace {
 
 using nlohmann::json;
-
-// One reader per JSON object: typed getters that name the key on failure, and a final check that no key was
-// left unread (unknown keys are refused where the object is a closed set).
-class ObjectReader {
- public:
-  ObjectReader(const json& j, std::string source, std::string key) : j_(j), source_(std::move(source)), key_(std::move(key)) {
-    if (!j_.is_object()) throw InputError::AtKey(source_, key_, "expected a JSON object, got " + Brief(j_));
-  }
-
-  const json& Get(const std::string& name) {
-    auto it = j_.find(name);
-    if (it == j_.end()) throw InputError::AtKey(source_, Key(name), "missing");
-    read_.insert(name);
-    return *it;
-  }
-  bool Has(const std::string& name) const { return j_.contains(name); }
-  std::string String(const std::string& name) {
-    const json& v = Get(name);
-    if (!v.is_string()) throw Error(name, "expected a string, got " + Brief(v));
-    return v.get<std::string>();
-  }
-  bool Bool(const std::string& name) {
-    const json& v = Get(name);
-    if (!v.is_boolean()) throw Error(name, "expected true or false, got " + Brief(v));
-    return v.get<bool>();
-  }
-  double Number(const std::string& name) {
-    const json& v = Get(name);
-    if (!v.is_number()) throw Error(name, "expected a number, got " + Brief(v));
-    return v.get<double>();
-  }
-  double Positive(const std::string& name) {
-    const double v = Number(name);
-    if (!(v > 0.0) || !std::isfinite(v)) throw Error(name, FormatDouble(v) + " must be finite and > 0");
-    return v;
-  }
-  template <typename E>
-  E Enum(const std::string& name, bool (*from)(const std::string&, E*), std::initializer_list<const char*> names) {
-    const json& v = Get(name);
-    E e{};
-    if (!v.is_string() || !from(v.get<std::string>(), &e)) {
-      std::string list;
-      for (const char* n : names) list += std::string(list.empty() ? "" : " | ") + n;
-      throw Error(name, "expected " + list + ", got " + Brief(v));
-    }
-    return e;
-  }
-  void RejectUnknown() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (read_.count(it.key()) == 0) throw InputError::AtKey(source_, Key(it.key()), "unknown key");
-    }
-  }
-  InputError Error(const std::string& name, const std::string& what) const {
-    return InputError::AtKey(source_, Key(name), what);
-  }
-  std::string Key(const std::string& name) const { return key_.empty() ? name : key_ + "." + name; }
-
-  static std::string Brief(const json& v) {
-    std::string s = v.dump();
-    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-  }
-
- private:
-  const json& j_;
-  std::string source_, key_;
-  std::set<std::string> read_;
-};
 
 json ProvenanceToJson(const ParameterProvenance& p) {
   json j;
@@ -95,25 +30,20 @@ json ProvenanceToJson(const ParameterProvenance& p) {
   return j;
 }
 
-ParameterProvenance ProvenanceFromJson(const json& j, const std::string& source) {
-  ObjectReader r(j, source, "provenance");
+ParameterProvenance ProvenanceFromJson(const JsonNode& n) {
   ParameterProvenance p;
-  p.tool_version = r.String("tool_version");
-  p.date = r.String("date");
-  p.spec = r.String("spec");
-  p.source = r.String("source");
-  const json& seed = r.Get("seed");
-  if (seed.is_number_unsigned()) {
-    p.seed = seed.get<std::uint64_t>();
-  } else if (!seed.is_null()) {
-    throw r.Error("seed", "expected a non-negative integer or null, got " + ObjectReader::Brief(seed));
+  p.tool_version = n.Get("tool_version").String();
+  p.date = n.Get("date").String();
+  p.spec = n.Get("spec").String();
+  p.source = n.Get("source").String();
+  const JsonNode seed = n.Get("seed");
+  if (seed.value().is_number_unsigned()) {
+    p.seed = seed.value().get<std::uint64_t>();
+  } else if (!seed.value().is_null()) {
+    seed.Fail("expected a non-negative integer or null, got " + JsonNode::Brief(seed.value()));
   }
-  const json& cost = r.Get("cost");
-  if (cost.is_number() && std::isfinite(cost.get<double>())) {
-    p.cost = cost.get<double>();
-  } else if (!cost.is_null()) {
-    throw r.Error("cost", "expected a finite number or null, got " + ObjectReader::Brief(cost));
-  }
+  const JsonNode cost = n.Get("cost");
+  if (!cost.value().is_null()) p.cost = cost.Number();
   return p;  // extra provenance keys are allowed: it is information, not configuration
 }
 
@@ -125,70 +55,65 @@ std::string KnownGainNames() {
 
 // Every gain present, none unknown, each in range (or equal to the preset's literal value: presets such as
 // `paper` keep their numbers exactly, see ControllerGains::SetUnchecked).
-ControllerGains GainsFromJson(const json& j, const std::string& source, const ControllerGains& preset_gains) {
-  ObjectReader r(j, source, "controller.gains");
-  ControllerGains g;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    GainId id;
-    if (!StringToGainId(it.key(), &id)) {
-      throw r.Error(it.key(), "unknown gain (known: " + KnownGainNames() + ")");
-    }
+ControllerGains GainsFromJson(const JsonNode& n, const ControllerGains& preset_gains) {
+  std::set<std::string> known;
+  for (const GainInfo& info : ControllerGainInfo()) known.insert(info.name);
+  if (!n.value().is_object()) n.Fail("expected a JSON object, got " + JsonNode::Brief(n.value()));
+  for (auto it = n.value().begin(); it != n.value().end(); ++it) {
+    if (known.count(it.key()) == 0) n.FailKey(it.key(), "unknown gain (known: " + KnownGainNames() + ")");
   }
+  ControllerGains g;
   for (const GainInfo& info : ControllerGainInfo()) {
-    if (!r.Has(info.name)) throw r.Error(info.name, "missing gain (a parameter file lists every gain)");
-    const double v = r.Number(info.name);
-    const bool in_range = std::isfinite(v) && v >= info.lower && v <= info.upper;
+    if (!n.Has(info.name)) n.FailKey(info.name, "missing gain (a parameter file lists every gain)");
+    const JsonNode value = n.Get(info.name);
+    const double v = value.Number();
+    const bool in_range = v >= info.lower && v <= info.upper;
     if (!in_range && v != preset_gains[info.id]) {
-      throw r.Error(info.name, FormatDouble(v) + " out of range [" + FormatDouble(info.lower) + ", " +
-                                   FormatDouble(info.upper) + "]");
+      value.Fail(FormatDouble(v) + " out of range [" + FormatDouble(info.lower) + ", " + FormatDouble(info.upper) + "]");
     }
     g.SetUnchecked(info.id, v);
   }
   return g;
 }
 
-ControllerParts PartsFromJson(const json& j, const std::string& source) {
-  ObjectReader r(j, source, "controller.parts");
+ControllerParts PartsFromJson(const JsonNode& n) {
+  n.CheckKeys({"feedforward", "optimal", "compensator", "estimator", "adaptation", "saturation"});
   ControllerParts p;
-  p.feedforward = r.Bool("feedforward");
-  p.optimal = r.Bool("optimal");
-  p.compensator = r.Bool("compensator");
-  p.estimator = r.Bool("estimator");
-  p.adaptation = r.Bool("adaptation");
-  p.saturation = r.Bool("saturation");
-  r.RejectUnknown();
+  p.feedforward = n.Get("feedforward").Bool();
+  p.optimal = n.Get("optimal").Bool();
+  p.compensator = n.Get("compensator").Bool();
+  p.estimator = n.Get("estimator").Bool();
+  p.adaptation = n.Get("adaptation").Bool();
+  p.saturation = n.Get("saturation").Bool();
   return p;
 }
 
-ControllerConfig ControllerFromJson(const json& j, const json& model_json, const std::string& source) {
-  ObjectReader r(j, source, "controller");
-  const ControllerPreset preset =
-      r.Enum<ControllerPreset>("preset", StringToControllerPreset, {"default", "paper"});
+ControllerConfig ControllerFromJson(const JsonNode& n, const json& model_json, const std::string& source) {
+  n.CheckKeys({"preset", "ts", "u_max", "parts", "optimal_inputs", "compensator_channel", "couple_u1",
+               "compensator_zeta", "anti_windup", "sigma_dot_source", "adaptation_signal", "estimator_target",
+               "gains"});
+  const ControllerPreset preset = n.Get("preset").Enum(&StringToControllerPreset, ControllerPresetNames());
   ControllerConfig c = MakeControllerConfig(preset);
-  c.ts = r.Positive("ts");
-  c.u_max = r.Positive("u_max");
-  c.parts = PartsFromJson(r.Get("parts"), source);
-  c.optimal_inputs = r.Enum<OptimalInputs>("optimal_inputs", StringToOptimalInputs, {"both", "u1"});
-  c.compensator_channel =
-      r.Enum<CompensatorChannel>("compensator_channel", StringToCompensatorChannel, {"u1", "u2"});
-  c.couple_u1 = r.Bool("couple_u1");
-  c.compensator_zeta = r.Bool("compensator_zeta");
-  c.anti_windup = r.Bool("anti_windup");
-  c.sigma_dot_source = r.Enum<SigmaDotSource>("sigma_dot_source", StringToSigmaDotSource, {"model", "filtered"});
-  c.adaptation_signal = r.Enum<AdaptationSignal>("adaptation_signal", StringToAdaptationSignal,
-                                                 {"prediction_error", "sliding_variable", "tracking_error"});
-  c.estimator_target =
-      r.Enum<EstimatorTarget>("estimator_target", StringToEstimatorTarget, {"error_dynamics", "plant"});
-  c.gains = GainsFromJson(r.Get("gains"), source, c.gains);
-  r.RejectUnknown();
+  c.ts = n.Get("ts").Positive();
+  c.u_max = n.Get("u_max").Positive();
+  c.parts = PartsFromJson(n.Get("parts"));
+  c.optimal_inputs = n.Get("optimal_inputs").Enum(&StringToOptimalInputs, OptimalInputsNames());
+  c.compensator_channel = n.Get("compensator_channel").Enum(&StringToCompensatorChannel, CompensatorChannelNames());
+  c.couple_u1 = n.Get("couple_u1").Bool();
+  c.compensator_zeta = n.Get("compensator_zeta").Bool();
+  c.anti_windup = n.Get("anti_windup").Bool();
+  c.sigma_dot_source = n.Get("sigma_dot_source").Enum(&StringToSigmaDotSource, SigmaDotSourceNames());
+  c.adaptation_signal = n.Get("adaptation_signal").Enum(&StringToAdaptationSignal, AdaptationSignalNames());
+  c.estimator_target = n.Get("estimator_target").Enum(&StringToEstimatorTarget, EstimatorTargetNames());
+  c.gains = GainsFromJson(n.Get("gains"), c.gains);
 
   const FlsModel model = ModelFromJson(model_json, source + ": model");
   for (size_t i = 0; i < model.inputs.size(); ++i) {
     ControllerSignal s;
     if (!StringToControllerSignal(model.inputs[i].name, &s)) {
       throw InputError::AtKey(source, "model.inputs[" + std::to_string(i) + "].name",
-                              "'" + model.inputs[i].name +
-                                  "' is not a controller signal (e1, e2, e3, z1, z2, z3, sigma1, sigma1_dot)");
+                              QuoteForMessage(model.inputs[i].name) + " is not a controller signal (" +
+                                  ControllerSignalNames() + ")");
     }
   }
   c.SetEstimatorModel(model);
@@ -293,23 +218,16 @@ FlsModel EstimatorModelInUse(const EstimatorModel& e) {
 }
 
 ParameterFile ParameterFileFromJson(const json& j, const std::string& source) {
-  if (!j.is_object()) throw InputError(source + ": expected a JSON object (a t3tune parameter file)");
-  auto format = j.find("format");
-  if (format == j.end()) throw InputError::AtKey(source, "format", std::string("missing (expected \"") + kParameterFileFormat + "\")");
-  if (!format->is_string() || format->get<std::string>() != kParameterFileFormat) {
-    throw InputError::AtKey(source, "format",
-                            std::string("expected \"") + kParameterFileFormat + "\", got " + ObjectReader::Brief(*format));
-  }
-  for (const char* key : {"provenance", "controller", "model"}) {
-    if (!j.contains(key)) throw InputError::AtKey(source, key, "missing");
-  }
+  const JsonNode top(j, "", source);
+  top.CheckFormat(kParameterFileFormat);
   ParameterFile pf;
-  pf.provenance = ProvenanceFromJson(j.at("provenance"), source);
-  pf.controller = ControllerFromJson(j.at("controller"), j.at("model"), source);
-  if (j.contains("scenario") && !j.at("scenario").is_null()) {
-    if (!j.at("scenario").is_object()) throw InputError::AtKey(source, "scenario", "expected an object (a scenario)");
-    ParseSimConfig(json{{"scenario", j.at("scenario")}}.dump(), source + ": scenario", "");  // its keys checked now
-    pf.scenario = j.at("scenario");
+  pf.provenance = ProvenanceFromJson(top.Get("provenance"));
+  pf.controller = ControllerFromJson(top.Get("controller"), top.Get("model").value(), source);
+  if (top.Has("scenario") && !j.at("scenario").is_null()) {
+    const JsonNode scenario = top.Get("scenario");
+    if (!scenario.value().is_object()) scenario.Fail("expected an object (a scenario)");
+    ParseSimConfig(json{{"scenario", scenario.value()}}.dump(), source + ": scenario", "");  // its keys checked now
+    pf.scenario = scenario.value();
   }
   return pf;
 }
@@ -356,20 +274,13 @@ std::string StringOr(const json& j, const char* key) {
 }  // namespace
 
 ParameterFile ParameterFileFromTunedJson(const json& j, const std::string& source) {
-  if (!j.is_object()) throw InputError(source + ": expected a JSON object (a t3tune tuned file)");
-  const auto format = j.find("format");
-  if (format == j.end() || !format->is_string() || format->get<std::string>() != kTunedFileFormat) {
-    throw InputError::AtKey(source, "format", std::string("expected \"") + kTunedFileFormat + "\", got " +
-                            (format == j.end() ? std::string("nothing") : ObjectReader::Brief(*format)));
-  }
+  const JsonNode top(j, "", source);
+  top.CheckFormat(kTunedFileFormat);
   for (const char* key : {"controller", "provenance"}) {
-    if (!j.contains(key) || !j.at(key).is_object()) throw InputError::AtKey(source, key, "missing (expected an object)");
+    if (!top.Get(key).value().is_object()) top.Get(key).Fail("expected an object");
   }
   json controller = j.at("controller");
-  if (!controller.contains("estimator_model")) {
-    throw InputError::AtKey(source, "controller.estimator_model", "missing");
-  }
-  const json model = controller.at("estimator_model");
+  const json model = top.Get("controller").Get("estimator_model").value();
   controller.erase("estimator_model");
   const json& tuned = j.at("provenance");
   json provenance = {{"tool_version", StringOr(tuned, "version")},

@@ -2,71 +2,37 @@
 
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_node.hpp"
 
 namespace t3tune {
-namespace {
 
 using nlohmann::json;
 
-const json& Require(const json& obj, const char* key, const std::string& source, const std::string& prefix) {
-  auto it = obj.find(key);
-  if (it == obj.end()) throw InputError::AtKey(source, prefix + key, "missing");
-  return *it;
-}
-
-std::vector<double> NumberArray(const json& v, const std::string& source, const std::string& key) {
-  if (!v.is_array()) throw InputError::AtKey(source, key, "expected an array of numbers");
-  std::vector<double> out;
-  out.reserve(v.size());
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].is_number()) {
-      throw InputError::AtKey(source, key + "[" + std::to_string(i) + "]", "expected a number, got " + v[i].dump());
-    }
-    out.push_back(v[i].get<double>());
-  }
-  return out;
-}
-
-}  // namespace
-
 FlsModel ModelFromJson(const json& j, const std::string& source) {
-  if (!j.is_object()) throw InputError(source + ": expected a JSON object");
-  const json& format = Require(j, "format", source, "");
-  if (!format.is_string() || format.get<std::string>() != kModelFormat) {
-    throw InputError::AtKey(source, "format", std::string("expected \"") + kModelFormat + "\", got " + format.dump());
-  }
+  const JsonNode top(j, "", source);
+  top.CheckFormat(kModelFormat);
   FlsModel m;
-  const json& type = Require(j, "type", source, "");
-  if (!type.is_string() || !StringToFlsType(type.get<std::string>(), &m.type)) {
-    throw InputError::AtKey(source, "type", "expected \"t1\", \"t2\" or \"t3\", got " + type.dump());
-  }
-  const json& inputs = Require(j, "inputs", source, "");
-  if (!inputs.is_array()) throw InputError::AtKey(source, "inputs", "expected an array");
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    const std::string key = "inputs[" + std::to_string(i) + "]";
-    const json& in = inputs[i];
-    if (!in.is_object()) throw InputError::AtKey(source, key, "expected an object");
+  m.type = top.Get("type").Enum(&StringToFlsType, FlsTypeNames());
+  const JsonNode inputs = top.Get("inputs");
+  for (size_t i = 0; i < inputs.Size(); ++i) {
+    const JsonNode in = inputs.Element(i);
     FlsInput input;
-    const json& name = Require(in, "name", source, key + ".");
-    if (!name.is_string()) throw InputError::AtKey(source, key + ".name", "expected a string");
-    input.name = name.get<std::string>();
-    input.centres = NumberArray(Require(in, "centres", source, key + "."), source, key + ".centres");
-    input.upper_widths = NumberArray(Require(in, "upper_widths", source, key + "."), source, key + ".upper_widths");
-    input.lower_widths = NumberArray(Require(in, "lower_widths", source, key + "."), source, key + ".lower_widths");
+    input.name = in.Get("name").String();
+    input.centres = in.Get("centres").Numbers();
+    input.upper_widths = in.Get("upper_widths").Numbers();
+    input.lower_widths = in.Get("lower_widths").Numbers();
     m.inputs.push_back(std::move(input));
   }
-  const json& slices = Require(j, "slices", source, "");
-  if (!slices.is_array()) throw InputError::AtKey(source, "slices", "expected an array of [al, au] pairs");
-  for (size_t k = 0; k < slices.size(); ++k) {
-    const std::string key = "slices[" + std::to_string(k) + "]";
-    std::vector<double> pair = NumberArray(slices[k], source, key);
-    if (pair.size() != 2) throw InputError::AtKey(source, key, "expected [al, au], got " + slices[k].dump());
+  const JsonNode slices = top.Get("slices");
+  for (size_t k = 0; k < slices.Size(); ++k) {
+    const JsonNode slice = slices.Element(k);
+    const std::vector<double> pair = slice.Numbers();
+    if (pair.size() != 2) slice.Fail("expected [al, au], got " + JsonNode::Brief(slice.value()));
     m.slices.push_back({pair[0], pair[1]});
   }
-  const json& rules = Require(j, "rules", source, "");
-  if (!rules.is_object()) throw InputError::AtKey(source, "rules", "expected an object with upper and lower");
-  m.upper_rules = NumberArray(Require(rules, "upper", source, "rules."), source, "rules.upper");
-  m.lower_rules = NumberArray(Require(rules, "lower", source, "rules."), source, "rules.lower");
+  const JsonNode rules = top.Get("rules");
+  m.upper_rules = rules.Get("upper").Numbers();
+  m.lower_rules = rules.Get("lower").Numbers();
   std::string why;
   if (!m.IsValid(&why)) throw InputError(source + ": " + why);
   return m;

@@ -16,7 +16,7 @@ std::string KindOf(const YamlNode& node, const char* what) {
   if (node.node.IsScalar()) return node.String();
   if (!node.node.IsMap()) node.Fail(std::string("expected a ") + what + " name or a mapping with `kind`");
   if (!node.node["kind"]) node.Fail("missing `kind`");
-  return YamlNode{node.node["kind"], node.Child("kind"), node.source}.String();
+  return node.Child("kind").String();
 }
 
 std::string Join(const std::vector<std::string>& names) {
@@ -55,7 +55,7 @@ PlantPtr ExpressionFactory(const YamlNode& block, const ScenarioContext& ctx) {
   block.CheckKeys({"kind", "F", "d"});
   RefuseScenarioDisturbance(block, ctx);
   if (!block.node["F"]) block.Fail("missing `F` (a formula in z1, z2, z3, t, u1, u2)");
-  const YamlNode f{block.node["F"], block.Child("F"), block.source};
+  const YamlNode f = block.Child("F");
   const std::string f_text = f.String();
   std::string d_text = "0";
   ForKey(block, "d", [&](const YamlNode& v) { d_text = v.String(); });
@@ -63,7 +63,7 @@ PlantPtr ExpressionFactory(const YamlNode& block, const ScenarioContext& ctx) {
     return std::make_shared<ExpressionPlant>(f_text, d_text);
   } catch (const FormulaError& e) {
     const bool in_f = std::string(e.what()).rfind("F = ", 0) == 0;
-    (in_f ? f : YamlNode{block.node["d"], block.Child("d"), block.source}).Fail(e.what());
+    (in_f ? f : block.Child("d")).Fail(e.what());
   }
 }
 
@@ -71,7 +71,7 @@ PlantPtr ModelFactory(const YamlNode& block, const ScenarioContext& ctx) {
   block.CheckKeys({"kind", "file"});
   RefuseScenarioDisturbance(block, ctx);
   if (!block.node["file"]) block.Fail("missing `file` (an FLS model file written by t3tune identify)");
-  const YamlNode file{block.node["file"], block.Child("file"), block.source};
+  const YamlNode file = block.Child("file");
   const std::string path = ctx.Resolve(file.String());
   FlsModel model = ReadModelFile(path);  // its own messages name the model file
   try {
@@ -151,7 +151,7 @@ ReferencePtr CircleFactory(const YamlNode& block, const ScenarioContext&) {
 ReferencePtr TableFactory(const YamlNode& block, const ScenarioContext& ctx) {
   block.CheckKeys({"kind", "file", "chart"});
   if (!block.node["file"]) block.Fail("missing `file` (a CSV with columns t, x, y)");
-  const YamlNode file{block.node["file"], block.Child("file"), block.source};
+  const YamlNode file = block.Child("file");
   const std::string path = ctx.Resolve(file.String());
   const CsvTable table = ReadCsv(path);  // its own messages name the CSV file and line
   const std::vector<double>& t = table.Column("t", path);

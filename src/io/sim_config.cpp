@@ -7,6 +7,7 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/json_node.hpp"
 #include "t3tune/core/quote.hpp"
 #include "t3tune/dynamics/path_reference.hpp"
 #include "t3tune/io/model_file.hpp"
@@ -95,7 +96,7 @@ void ReadScenario(const Node& n, const std::string& base_dir, Scenario* s) {
   if (const auto* path = dynamic_cast<const PathReference*>(s->reference.get())) {
     const double t_bad = path->FindSingularity(s->t_final, std::min(s->ts, 1e-2));
     if (t_bad >= 0.0) {
-      Node{n.node["reference"], n.Child("reference"), n.source}.Fail(
+      n.Child("reference").Fail(
           std::string("the path is singular in the ") + path->Chart().Name() + "-chart at t = " + FormatDouble(t_bad) +
           " s (ud1 = " + (&path->Chart() == &XChart() ? "x'" : "theta'") + " is about 0 there; use the other chart)");
     }
@@ -154,7 +155,7 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
     if (!g.node.IsMap()) g.Fail("expected a mapping of gain names to numbers");
     for (const auto& kv : g.node) {
       const std::string name = kv.first.as<std::string>();
-      const Node v{kv.second, g.Child(name), g.source};
+      const Node v = g.Sub(kv.second, g.ChildPath(name));
       GainId id;
       if (!StringToGainId(name, &id)) v.Fail("unknown gain '" + name + "'");
       try {
@@ -190,6 +191,12 @@ SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source
   return c;
 }
 
+Scenario ParseScenarioBlock(const YamlNode& block, const std::string& base_dir) {
+  Scenario s;
+  ReadScenario(block, base_dir, &s);
+  return s;
+}
+
 SimConfig ReadSimConfig(const std::string& path, const ControllerPreset* preset_override) {
   const std::string text = ReadFileToString(path);
   const size_t slash = path.find_last_of('/');
@@ -197,18 +204,17 @@ SimConfig ReadSimConfig(const std::string& path, const ControllerPreset* preset_
 }
 
 void ApplyGainsJson(const nlohmann::json& j, const std::string& source, ControllerGains* gains) {
-  if (!j.is_object() || !j.contains("gains")) throw InputError::AtKey(source, "gains", "missing");
-  const nlohmann::json& g = j.at("gains");
-  if (!g.is_object()) throw InputError::AtKey(source, "gains", "expected an object of name: number");
-  for (auto it = g.begin(); it != g.end(); ++it) {
-    const std::string key = "gains." + it.key();
+  const JsonNode g = JsonNode(j, "", source).Get("gains");
+  if (!g.value().is_object()) g.Fail("expected an object of name: number");
+  for (auto it = g.value().begin(); it != g.value().end(); ++it) {
     GainId id;
-    if (!StringToGainId(it.key(), &id)) throw InputError::AtKey(source, key, "unknown gain '" + it.key() + "'");
-    if (!it.value().is_number()) throw InputError::AtKey(source, key, "expected a number");
+    if (!StringToGainId(it.key(), &id)) g.FailKey(it.key(), "unknown gain " + QuoteForMessage(it.key()));
+    const JsonNode value = g.Get(it.key());
+    const double v = value.Number();
     try {
-      gains->Set(id, it.value().get<double>());
+      gains->Set(id, v);
     } catch (const InputError& e) {
-      throw InputError::AtKey(source, key, e.what());
+      value.Fail(e.what());
     }
   }
 }

@@ -10,86 +10,14 @@
 #include "t3tune/core/quote.hpp"
 #include "t3tune/tune/scenario_sampling.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
+#include "t3tune/io/yaml_node.hpp"
 #include "../io/yaml_document.hpp"
 
 namespace t3tune {
 namespace {
 
-// A spec node with its dotted key and the file, so every message is "FILE:LINE: key: what".
-class SpecNode {
- public:
-  SpecNode(YAML::Node node, std::string key, const std::string* file)
-      : node_(std::move(node)), key_(std::move(key)), file_(file) {}
+using SpecNode = YamlNode;
 
-  const YAML::Node& node() const { return node_; }
-  const std::string& key() const { return key_; }
-  std::string Where() const {
-    const int line = node_.IsDefined() ? node_.Mark().line : -1;
-    return line >= 0 ? *file_ + ":" + std::to_string(line + 1) : *file_;
-  }
-  [[noreturn]] void Fail(const std::string& what) const { throw InputError::AtKey(Where(), key_, what); }
-
-  bool Has(const char* name) const { return node_.IsMap() && node_[name].IsDefined(); }
-  SpecNode Child(const char* name) const {
-    const YAML::Node& n = node_;  // const access never inserts
-    return SpecNode(n[name], key_.empty() ? name : key_ + "." + name, file_);
-  }
-  SpecNode Sub(const YAML::Node& n, const std::string& key) const { return SpecNode(n, key, file_); }
-  SpecNode At(size_t i) const { return SpecNode(node_[i], key_ + "[" + std::to_string(i) + "]", file_); }
-
-  void CheckKeys(const std::set<std::string>& allowed) const {
-    if (!node_.IsMap()) Fail("expected a mapping");
-    for (const auto& kv : node_) {
-      const std::string k = KeyForMessage(kv.first.Scalar());  // LoadYamlDocument: keys are scalars
-      if (allowed.count(k) == 0) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        SpecNode(kv.first, key_.empty() ? k : key_ + "." + k, file_).Fail("unknown key (allowed: " + list + ")");
-      }
-    }
-  }
-  double Number() const {
-    double v = 0.0;
-    if (!node_.IsScalar()) Fail("expected a number");
-    try {
-      v = node_.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail("expected a number, got '" + node_.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) Fail("expected a finite number");
-    return v;
-  }
-  double NonNegative() const {
-    const double v = Number();
-    if (!(v >= 0.0)) Fail(FormatDouble(v) + " out of range (must be >= 0)");
-    return v;
-  }
-  long Integer(long lo, long hi) const {
-    const double v = Number();
-    if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
-      Fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-           node_.Scalar());
-    }
-    return static_cast<long>(v);
-  }
-  bool Bool() const {
-    if (!node_.IsScalar()) Fail("expected true or false");
-    try {
-      return node_.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail("expected true or false, got '" + node_.Scalar() + "'");
-    }
-  }
-  std::string String() const {
-    if (!node_.IsScalar()) Fail("expected a string");
-    return node_.Scalar();
-  }
-
- private:
-  YAML::Node node_;
-  std::string key_;
-  const std::string* file_;
-};
 
 std::string JoinPath(const std::string& dir, const std::string& path) {
   if (path.empty() || path[0] == '/' || dir.empty()) return path;
@@ -116,8 +44,8 @@ std::string GainNames() {
 }
 
 TunedGain ReadVariable(const SpecNode& n, const ControllerGains& base_gains) {
-  const SpecNode name_node = n.node().IsScalar() ? n : n.Child("name");
-  if (!n.node().IsScalar()) {
+  const SpecNode name_node = n.node.IsScalar() ? n : n.Child("name");
+  if (!n.node.IsScalar()) {
     n.CheckKeys({"name", "lower", "upper", "initial", "log_scale"});
     if (!n.Has("name")) n.Fail("missing 'name'");
   }
@@ -127,7 +55,7 @@ TunedGain ReadVariable(const SpecNode& n, const ControllerGains& base_gains) {
   const GainInfo& info = ControllerGainInfo(id);
   TunedGain g{id, {name, info.lower, info.upper, base_gains[id], info.log_scale}};
   TuningVariable& v = g.variable;
-  if (!n.node().IsScalar()) {
+  if (!n.node.IsScalar()) {
     const auto in_range = [&](const SpecNode& c) {
       const double x = c.Number();
       if (x < info.lower || x > info.upper) {
@@ -178,9 +106,7 @@ void ReadObjective(const SpecNode& n, CostWeights* w) {
 
 // One member: the merged scenario node parsed by the simulation config reader (one definition of the keys).
 Scenario ParseMember(const YAML::Node& merged, const std::string& source) {
-  YAML::Node doc(YAML::NodeType::Map);
-  doc["scenario"] = merged;
-  return ParseSimConfig(YAML::Dump(doc), source, "").scenario;
+  return ParseScenarioBlock(YamlNode{merged, "scenario", source, /*with_lines=*/false}, "");
 }
 
 // scenarios.generate: `count` members whose keys are drawn from distributions (docs/tuning.md, "Generated
@@ -197,11 +123,11 @@ struct SampledKey {
 };
 
 std::pair<double, double> ReadPair(const SpecNode& n, bool is_normal) {
-  if (!n.node().IsSequence() || n.node().size() != 2) {
+  if (!n.node.IsSequence() || n.node.size() != 2) {
     n.Fail(is_normal ? "expected [mean, stddev]" : "expected [lower, upper]");
   }
-  const double a = n.At(0).Number(), b = n.At(1).Number();
-  if (is_normal && !(b >= 0.0)) n.At(1).Fail("stddev " + FormatDouble(b) + " < 0");
+  const double a = n.Element(0).Number(), b = n.Element(1).Number();
+  if (is_normal && !(b >= 0.0)) n.Element(1).Fail("stddev " + FormatDouble(b) + " < 0");
   if (!is_normal && !(a <= b)) n.Fail("lower " + FormatDouble(a) + " > upper " + FormatDouble(b));
   return {a, b};
 }
@@ -217,15 +143,15 @@ SampledKey ReadSampledKey(const SpecNode& n, const std::string& name) {
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
-  if (!n.node().IsMap()) n.Fail(kForms);
+  if (!n.node.IsMap()) n.Fail(kForms);
   n.CheckKeys({"uniform", "normal", "integer", "choice", "clip"});
   const int forms = n.Has("uniform") + n.Has("normal") + n.Has("integer") + n.Has("choice");
   if (forms != 1) n.Fail(kForms);
   if (n.Has("choice")) {
     const SpecNode c = n.Child("choice");
-    if (!c.node().IsSequence() || c.node().size() == 0) c.Fail("expected a non-empty list of values");
+    if (!c.node.IsSequence() || c.node.size() == 0) c.Fail("expected a non-empty list of values");
     k.kind = SampledKey::kChoice;
-    k.choices = c.node();
+    k.choices = c.node;
   } else if (n.Has("integer")) {
     k.kind = SampledKey::kInteger;
     const SpecNode r = n.Child("integer");
@@ -237,9 +163,9 @@ SampledKey ReadSampledKey(const SpecNode& n, const std::string& name) {
     const bool normal = n.Has("normal");
     k.kind = normal ? SampledKey::kNormal : SampledKey::kUniform;
     const SpecNode r = n.Child(normal ? "normal" : "uniform");
-    if (r.node().IsSequence() && r.node().size() > 0 && r.node()[0].IsSequence()) {
+    if (r.node.IsSequence() && r.node.size() > 0 && r.node[0].IsSequence()) {
       k.vector = true;
-      for (size_t i = 0; i < r.node().size(); ++i) k.ranges.push_back(ReadPair(r.At(i), normal));
+      for (size_t i = 0; i < r.node.size(); ++i) k.ranges.push_back(ReadPair(r.Element(i), normal));
     } else {
       k.ranges.push_back(ReadPair(r, normal));
     }
@@ -277,16 +203,16 @@ YAML::Node Draw(const SampledKey& k, std::uint64_t* state) {
 
 void GenerateMembers(const SpecNode& g, const YAML::Node& base,
                      std::vector<std::pair<std::string, YAML::Node>>* members) {
-  if (!g.node().IsMap()) g.Fail("expected a mapping: count, seed and scenario keys with distributions");
+  if (!g.node.IsMap()) g.Fail("expected a mapping: count, seed and scenario keys with distributions");
   if (!g.Has("count")) g.Fail("missing 'count'");
   const long count = g.Child("count").Integer(1, 10000000);
   const std::uint64_t seed =
       g.Has("seed") ? static_cast<std::uint64_t>(g.Child("seed").Integer(0, 9007199254740991L)) : 1;
   std::vector<SampledKey> keys;
-  for (const auto& kv : g.node()) {
+  for (const auto& kv : g.node) {
     const std::string name = kv.first.as<std::string>();
     if (name == "count" || name == "seed") continue;
-    keys.push_back(ReadSampledKey(g.Sub(kv.second, g.key() + "." + name), name));
+    keys.push_back(ReadSampledKey(g.Sub(kv.second, g.path + "." + name), name));
   }
   if (keys.empty()) g.Fail("no scenario key to sample (e.g. initial_error: {uniform: [[-1, 1], [-1, 1], [-1, 1]]})");
   for (long m = 0; m < count; ++m) {
@@ -305,7 +231,7 @@ void GenerateMembers(const SpecNode& g, const YAML::Node& base,
         return top;
       }());
     }
-    members->emplace_back(g.Where() + ": " + g.key() + " (member " + std::to_string(m) + ")", Merge(base, over));
+    members->emplace_back(g.Where() + ": " + g.path + " (member " + std::to_string(m) + ")", Merge(base, over));
   }
 }
 
@@ -314,16 +240,16 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
   n.CheckKeys({"base", "vary", "generate", "list"});
   // yaml-cpp nodes are handles (assignment rebinds shared data), so every merge builds a new node.
   const YAML::Node from_config = Merge(YAML::Node(YAML::NodeType::Map), config_scenario);
-  if (n.Has("base") && !n.Child("base").node().IsMap()) n.Child("base").Fail("expected a mapping of scenario keys");
-  const YAML::Node base = n.Has("base") ? Merge(from_config, n.Child("base").node()) : from_config;
+  if (n.Has("base") && !n.Child("base").node.IsMap()) n.Child("base").Fail("expected a mapping of scenario keys");
+  const YAML::Node base = n.Has("base") ? Merge(from_config, n.Child("base").node) : from_config;
   std::vector<std::pair<std::string, YAML::Node>> members;  // (source for messages, merged node)
   if (n.Has("vary")) {
     const SpecNode v = n.Child("vary");
-    if (!v.node().IsMap() || v.node().size() == 0) v.Fail("expected a mapping of scenario keys to lists");
+    if (!v.node.IsMap() || v.node.size() == 0) v.Fail("expected a mapping of scenario keys to lists");
     std::vector<std::pair<std::string, YAML::Node>> axes;
-    for (const auto& kv : v.node()) {
+    for (const auto& kv : v.node) {
       const std::string k = kv.first.as<std::string>();
-      const SpecNode axis = v.Sub(kv.second, v.key() + "." + k);
+      const SpecNode axis = v.Sub(kv.second, v.path + "." + k);
       if (!kv.second.IsSequence() || kv.second.size() == 0) axis.Fail("expected a non-empty list of values");
       axes.emplace_back(k, kv.second);
     }
@@ -343,7 +269,7 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
         over[axes[a].first] = axes[a].second[idx[a]];
         what += (what.empty() ? "" : ", ") + axes[a].first + "[" + std::to_string(idx[a]) + "]";
       }
-      members.emplace_back(v.Where() + ": " + v.key() + " (" + what + ")", Merge(base, over));
+      members.emplace_back(v.Where() + ": " + v.path + " (" + what + ")", Merge(base, over));
     }
   }
   if (n.Has("generate")) GenerateMembers(n.Child("generate"), base, &members);
@@ -351,18 +277,18 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
   for (size_t m = 0; m < members.size(); ++m) names.push_back("s" + std::to_string(m));
   if (n.Has("list")) {
     const SpecNode l = n.Child("list");
-    if (!l.node().IsSequence()) l.Fail("expected a list of scenarios");
-    for (size_t i = 0; i < l.node().size(); ++i) {
-      const SpecNode e = l.At(i);
-      if (!e.node().IsMap()) e.Fail("expected a mapping of scenario keys");
-      YAML::Node over = YAML::Clone(e.node());
+    if (!l.node.IsSequence()) l.Fail("expected a list of scenarios");
+    for (size_t i = 0; i < l.node.size(); ++i) {
+      const SpecNode e = l.Element(i);
+      if (!e.node.IsMap()) e.Fail("expected a mapping of scenario keys");
+      YAML::Node over = YAML::Clone(e.node);
       std::string name = "s" + std::to_string(members.size());
       if (e.Has("name")) {
         name = e.Child("name").String();
         if (name.empty()) e.Child("name").Fail("empty name");
         over.remove("name");
       }
-      members.emplace_back(e.Where() + ": " + e.key(), Merge(base, over));
+      members.emplace_back(e.Where() + ": " + e.path, Merge(base, over));
       names.push_back(name);
     }
   }
@@ -392,7 +318,7 @@ TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, co
   const YAML::Node root = LoadYamlDocument(yaml_text, source);
   TuningSpec spec;
   spec.path = source;
-  const SpecNode top(root, "", &spec.path);
+  const SpecNode top{root, "", spec.path};
   if (!root.IsMap()) throw InputError(source + ": expected a mapping with at least 'variables' and 'scenarios'");
   top.CheckKeys({"description", "config", "variables", "objective", "scenarios", "aggregate", "quantile",
                  "algorithm", "starts", "seed", "budget", "initial_step", "checkpoint_interval_seconds"});
@@ -415,13 +341,13 @@ TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, co
   // A validation spec may be a tuning spec: its variables are then checked, not used.
   if (!top.Has("variables") && !for_validation) top.Fail("missing 'variables'");
   const SpecNode vars = top.Child("variables");
-  if (top.Has("variables") && (!vars.node().IsSequence() || vars.node().size() == 0)) {
+  if (top.Has("variables") && (!vars.node.IsSequence() || vars.node.size() == 0)) {
     vars.Fail("expected a non-empty list of gains");
   }
   std::set<std::string> names;
-  for (size_t i = 0; top.Has("variables") && i < vars.node().size(); ++i) {
-    const TunedGain g = ReadVariable(vars.At(i), base.controller.gains);
-    if (!names.insert(g.variable.name).second) vars.At(i).Fail("gain '" + g.variable.name + "' listed twice");
+  for (size_t i = 0; top.Has("variables") && i < vars.node.size(); ++i) {
+    const TunedGain g = ReadVariable(vars.Element(i), base.controller.gains);
+    if (!names.insert(g.variable.name).second) vars.Element(i).Fail("gain '" + g.variable.name + "' listed twice");
     spec.variables.push_back(g);
   }
 

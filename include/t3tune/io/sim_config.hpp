@@ -53,6 +53,11 @@ SimConfig ReadSimConfig(const std::string& path, const ControllerPreset* preset_
 // `source` names the text in messages; relative estimator_model paths resolve against `base_dir`.
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
                          const ControllerPreset* preset_override = nullptr);
+struct YamlNode;  // io/yaml_node.hpp
+
+// One `scenario:` block (its keys as in a config file), read through the checked reader: a tuning spec's
+// ensemble members are such blocks. Relative file paths resolve against `base_dir`.
+Scenario ParseScenarioBlock(const YamlNode& block, const std::string& base_dir);
 
 // Applies {"gains": {"name": value, ...}} (e.g. a tuned parameter file) to a controller; InputError names
 // `source` and the key.
