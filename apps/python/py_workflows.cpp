@@ -51,6 +51,7 @@ std::string WorkingDirectory() { return std::filesystem::current_path().string()
 // JSON text, which is YAML, so whatever the parser accepts (every key it will ever have) works unchanged.
 struct YamlSource {
   std::string text, source, base_dir, path;  // path set when it is a file (then text is empty)
+  bool from_dict = false;                     // text generated from a mapping: its lines are not the user's
 };
 
 YamlSource ReadYamlArgument(py::object value, const std::string& what) {
@@ -59,6 +60,7 @@ YamlSource ReadYamlArgument(py::object value, const std::string& what) {
   if (IsMapping(value)) {
     y.source = what;
     y.text = JsonFromPython(value, what).dump(2);
+    y.from_dict = true;
   } else if (IsYamlText(value)) {
     y.source = what;
     y.text = value.cast<std::string>();
@@ -150,7 +152,7 @@ py::dict Simulate(py::object config, py::object preset, py::object params, py::o
     sim = DefaultSimConfig(preset_value);
   } else {
     const YamlSource y = ReadYamlArgument(config, "config");
-    sim = y.path.empty() ? ParseSimConfig(y.text, y.source, y.base_dir, override_preset)
+    sim = y.path.empty() ? ParseSimConfig(y.text, y.source, y.base_dir, override_preset, !y.from_dict)
                          : ReadSimConfig(y.path, override_preset);
   }
   if (!params.is_none()) {
@@ -209,7 +211,7 @@ py::dict Tune(py::object spec_arg, py::object config, py::object out_dir, int th
   } else {
     const YamlSource y = ReadYamlArgument(spec_arg, "spec");
     spec_name = y.path.empty() ? y.source : y.path;
-    spec = y.path.empty() ? ParseTuningSpec(y.text, y.source, y.base_dir, config_override)
+    spec = y.path.empty() ? ParseTuningSpec(y.text, y.source, y.base_dir, config_override, !y.from_dict)
                           : ReadTuningSpec(y.path, config_override);
   }
   TuneOverrides ov;

@@ -226,7 +226,8 @@ ParameterFile ParameterFileFromJson(const json& j, const std::string& source) {
   if (top.Has("scenario") && !j.at("scenario").is_null()) {
     const JsonNode scenario = top.Get("scenario");
     if (!scenario.value().is_object()) scenario.Fail("expected an object (a scenario)");
-    ParseSimConfig(json{{"scenario", scenario.value()}}.dump(), source + ": scenario", "");  // its keys checked now
+    ParseSimConfig(json{{"scenario", scenario.value()}}.dump(), source + ": scenario", "", nullptr,
+                   /*name_lines=*/false);  // its keys checked now
     pf.scenario = scenario.value();
   }
   return pf;

@@ -177,11 +177,11 @@ SimConfig DefaultSimConfig(ControllerPreset preset) {
 }
 
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                         const ControllerPreset* preset_override) {
+                         const ControllerPreset* preset_override, bool name_lines) {
   const YAML::Node root = LoadYamlDocument(yaml_text, source);
   SimConfig c = DefaultSimConfig(preset_override != nullptr ? *preset_override : ControllerPreset::kDefault);
   if (root.IsNull()) return c;
-  const Node top{root, "", source};
+  const Node top{root, "", source, name_lines};
   top.CheckKeys({"scenario", "controller"});
   ForKey(top, "scenario", [&](const Node& n) { ReadScenario(n, base_dir, &c.scenario); });
   ForKey(top, "controller", [&](const Node& n) { ReadController(n, base_dir, preset_override, &c.controller); });

@@ -314,11 +314,11 @@ void ReadBudget(const SpecNode& n, TuneOptions* o) {
 }
 
 TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                     const std::string& config_override, bool for_validation) {
+                     const std::string& config_override, bool for_validation, bool name_lines) {
   const YAML::Node root = LoadYamlDocument(yaml_text, source);
   TuningSpec spec;
   spec.path = source;
-  const SpecNode top{root, "", spec.path};
+  const SpecNode top{root, "", spec.path, name_lines};
   if (!root.IsMap()) throw InputError(source + ": expected a mapping with at least 'variables' and 'scenarios'");
   top.CheckKeys({"description", "config", "variables", "objective", "scenarios", "aggregate", "quantile",
                  "algorithm", "starts", "seed", "budget", "initial_step", "checkpoint_interval_seconds"});
@@ -392,13 +392,13 @@ TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, co
 }  // namespace
 
 TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                           const std::string& config_override) {
-  return ParseSpec(yaml_text, source, base_dir, config_override, false);
+                           const std::string& config_override, bool name_lines) {
+  return ParseSpec(yaml_text, source, base_dir, config_override, false, name_lines);
 }
 
 TuningSpec ParseValidationSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                               const std::string& config_override) {
-  TuningSpec spec = ParseSpec(yaml_text, source, base_dir, config_override, true);
+                               const std::string& config_override, bool name_lines) {
+  TuningSpec spec = ParseSpec(yaml_text, source, base_dir, config_override, true, name_lines);
   spec.variables.clear();
   return spec;
 }

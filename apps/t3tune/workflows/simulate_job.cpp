@@ -19,7 +19,7 @@ void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& params_
     const ParameterFile pf = ParameterFileFromEitherJson(j, params_path);
     if (take_scenario && !pf.scenario.is_null()) {
       config->scenario = ParseSimConfig(nlohmann::json{{"scenario", pf.scenario}}.dump(), params_path + ": scenario",
-                                        "").scenario;
+                                        "", nullptr, /*name_lines=*/false).scenario;
     }
     config->controller = pf.controller;
     if (config->controller.ts != config->scenario.ts) {

@@ -51,8 +51,10 @@ SimConfig DefaultSimConfig(ControllerPreset preset = ControllerPreset::kDefault)
 // A non-null preset_override replaces the file's controller.preset (the command line's --preset).
 SimConfig ReadSimConfig(const std::string& path, const ControllerPreset* preset_override = nullptr);
 // `source` names the text in messages; relative estimator_model paths resolve against `base_dir`.
+// `name_lines` = false for a text the program generated (e.g. from a Python dict): its lines are not the
+// user's, so messages name the key only.
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                         const ControllerPreset* preset_override = nullptr);
+                         const ControllerPreset* preset_override = nullptr, bool name_lines = true);
 struct YamlNode;  // io/yaml_node.hpp
 
 // One `scenario:` block (its keys as in a config file), read through the checked reader: a tuning spec's

@@ -83,15 +83,16 @@ struct TuningSpec {
 
 // `config_override` (non-empty) replaces the spec's `config:` key; it is relative to the working directory.
 TuningSpec ReadTuningSpec(const std::string& path, const std::string& config_override = "");
-// `source` names the text in messages; the spec's `config:` resolves against `base_dir`.
+// `source` names the text in messages; the spec's `config:` resolves against `base_dir`. `name_lines` = false
+// for a text the program generated (e.g. from a Python dict): messages then name the key only.
 TuningSpec ParseTuningSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                           const std::string& config_override = "");
+                           const std::string& config_override = "", bool name_lines = true);
 
 // A validation spec (`t3tune validate`): the same format with `variables` optional (a tuning spec works as
 // one; its variables are checked, then dropped: validation evaluates one parameter set, no search).
 TuningSpec ReadValidationSpec(const std::string& path, const std::string& config_override = "");
 TuningSpec ParseValidationSpec(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                               const std::string& config_override = "");
+                               const std::string& config_override = "", bool name_lines = true);
 
 // The spec resolved to plain data (variables, every member's scenario and controller, weights): what a
 // checkpoint's problem fingerprint and summary.json record.
