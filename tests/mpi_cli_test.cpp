@@ -1,6 +1,7 @@
 // `t3tune tune` and `t3tune validate` under mpirun: any MPI ranks x threads layout writes the bytes of a plain
-// run (more ranks than scenarios included); a rank killed mid-run brings the job down, its checkpoint survives,
-// and --resume with another layout ends where the uninterrupted run ends. Skipped in builds without MPI.
+// run (more ranks than scenarios included, a multi-start spec); a rank killed mid-run or whose rollout throws
+// brings the job down, its checkpoint survives, and --resume with another layout ends where the uninterrupted
+// run ends. Skipped in builds without MPI.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -60,6 +62,10 @@ TEST(MpiTune, AnyRanksTimesThreadsWritesThePlainRunsBytes) {
   std::vector<std::string> args = common;
   args.insert(args.end(), {"--out", plain, "--threads", "1"});
   ASSERT_EQ(test::RunProgram(args, plain), 0) << Read(plain + "/stderr.txt");
+  // A multi-start run (under MPI its starts go one after the other on rank 0): both starts are in the bytes.
+  const nlohmann::json starts = ReadJsonFile(plain + "/summary.json").at("starts");
+  ASSERT_EQ(starts.size(), 2u);
+  for (const auto& start : starts) EXPECT_GT(start.at("evaluations").get<int>(), 0);
   // short.yaml has 4 scenarios: 5 ranks leave rank 4 without a scenario.
   for (const auto& [ranks, threads] : std::vector<std::pair<int, int>>{{1, 1}, {1, 2}, {2, 1}, {2, 2}, {3, 1},
                                                                        {3, 2}, {5, 1}}) {
@@ -124,6 +130,27 @@ TEST(MpiValidate, MoreRanksThanScenariosWritesThePlainRunsBytes) {
   EXPECT_EQ(ReadJsonFile(wide + "/out/session.json").at("processes"), 3);
 }
 
+TEST(MpiValidate, BadInputUnderMpirunIsOneLineAndExitStatusTwo) {
+  T3TUNE_REQUIRE_MPI();
+  const std::string dir = FreshDir("validate_bad_np3");
+  const std::string spec = dir + "/zero.yaml";
+  WriteFileAtomic(spec, "scenarios:\n  base: {t_final: 0.5}\n  generate:\n    count: 0\n"
+                        "    initial_error: {uniform: [[-1, 1], [-1, 1], [-1, 1]]}\n");
+  ASSERT_EQ(RunMpi(3, {"validate", "--spec", spec, "--params", kSpecs + "/validation_gains.json", "--no-plot",
+                       "--out", dir + "/out"},
+                   dir),
+            2);
+  // Every rank fails on the spec; rank 0 alone prints the line (mpirun adds its own notice below it).
+  const std::string err = Read(dir + "/stderr.txt");
+  const std::string line = "t3tune: error: " + spec +
+                           ":4: scenarios.generate.count: expected an integer in [1, 10000000], got 0\n";
+  const size_t at = err.find(line);
+  EXPECT_NE(at, std::string::npos) << err;
+  EXPECT_EQ(err.find("t3tune: error:", at + 1), std::string::npos) << err;
+  EXPECT_EQ(err.find("t3tune: error:"), at) << err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 // The pid of the given rank among mpirun's children (Open MPI puts OMPI_COMM_WORLD_RANK in each one's
 // environment); -1 when not (yet) found.
 pid_t RankPid(pid_t mpirun, int rank) {
@@ -155,45 +182,77 @@ int CheckpointEvaluations(const std::string& path) {
   return n;
 }
 
-TEST(MpiTune, KilledRankThenResumeWithAnotherLayoutEndsLikeUninterrupted) {
-  T3TUNE_REQUIRE_MPI();
+// The two ways a rank ends a job: killed (mpirun notices) and a rollout that throws (MPI_Abort). Each runs
+// short.yaml on 3 ranks x 1 thread with a checkpoint after every evaluation, ends it mid-run, checks the job
+// failed with its checkpoint whole and nothing else written, then resumes on 2 ranks x 2 threads and expects
+// the bytes of an uninterrupted 1 process x 2 threads run. `end_job` gets mpirun's pid and the checkpoint's
+// path while the job runs and returns once it has ended it (or seen it end); the interrupted run's stderr is
+// returned for the caller's checks of the message.
+std::string InterruptThenResumeWithAnotherLayout(const std::string& name, const std::vector<std::string>& mpirun_env,
+                                                 const std::function<void(pid_t, const std::string&)>& end_job) {
   const std::vector<std::string> common = {"tune", "--spec", kSpecs + "/short.yaml", "--max-evaluations", "160",
                                            "--quiet"};
-  const std::string ref = FreshDir("kill_reference"), cut = FreshDir("kill_interrupted");
+  const std::string ref = FreshDir(name + "_reference"), cut = FreshDir(name + "_interrupted");
   std::vector<std::string> args = common;
   args.insert(args.end(), {"--out", ref, "--threads", "2"});
-  ASSERT_EQ(test::RunProgram(args, ref), 0) << Read(ref + "/stderr.txt");
+  EXPECT_EQ(test::RunProgram(args, ref), 0) << Read(ref + "/stderr.txt");
   const int total = ReadJsonFile(ref + "/summary.json").at("evaluations").get<int>();
 
   args = common;
   args.insert(args.end(), {"--out", cut, "--threads", "1", "--checkpoint-interval", "0"});
-  const pid_t mpirun = test::SpawnCommand(Mpirun(3, args), cut);
+  std::vector<std::string> argv = Mpirun(3, args);
+  argv.insert(argv.begin() + 1, mpirun_env.begin(), mpirun_env.end());
+  const pid_t mpirun = test::SpawnCommand(argv, cut);
   const std::string checkpoint = cut + "/checkpoint.json";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  pid_t victim = -1;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (victim < 0) victim = RankPid(mpirun, 1);
-    if (victim > 0 && fs::exists(checkpoint) && CheckpointEvaluations(checkpoint) >= 10) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_GT(victim, 0) << "rank 1 not found";
-  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  end_job(mpirun, checkpoint);
   const int status = test::Wait(mpirun);
   EXPECT_NE(status, 0) << "the job went on without rank 1";
   const std::string err = Read(cut + "/stderr.txt");
-  EXPECT_NE(err.find("signal 9"), std::string::npos) << err;  // mpirun names the rank that died and how
   EXPECT_FALSE(fs::exists(cut + "/tuned.json"));
+  EXPECT_FALSE(fs::exists(cut + "/summary.json"));
   const int done = CheckpointEvaluations(checkpoint);  // it survived, whole (parsed without error)
   EXPECT_GE(done, 10);
-  EXPECT_LT(done, total) << "the run ended before the kill";
+  EXPECT_LT(done, total) << "the run ended before the failure";
 
   // Another layout: 2 ranks x 2 threads.
   args = common;
   args.insert(args.end(), {"--out", cut, "--threads", "2", "--resume"});
-  ASSERT_EQ(RunMpi(2, args, cut), 0) << Read(cut + "/stderr.txt");
-  ExpectSameFiles(ref, cut, {"tuned.json", "history.csv", "summary.json"}, "resumed");
+  EXPECT_EQ(RunMpi(2, args, cut), 0) << Read(cut + "/stderr.txt");
+  ExpectSameFiles(ref, cut, {"tuned.json", "history.csv", "summary.json"}, name + ", resumed");
   const nlohmann::json session = ReadJsonFile(cut + "/session.json");
   EXPECT_EQ(session.at("replayed_evaluations").get<int>() + session.at("rollouts").get<int>() / 4, total);
+  return err;
+}
+
+TEST(MpiTune, KilledRankThenResumeWithAnotherLayoutEndsLikeUninterrupted) {
+  T3TUNE_REQUIRE_MPI();
+  const std::string err = InterruptThenResumeWithAnotherLayout(
+      "kill", {}, [](pid_t mpirun, const std::string& checkpoint) {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+        pid_t victim = -1;
+        while (std::chrono::steady_clock::now() < deadline) {
+          if (victim < 0) victim = RankPid(mpirun, 1);
+          if (victim > 0 && fs::exists(checkpoint) && CheckpointEvaluations(checkpoint) >= 10) break;
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        ASSERT_GT(victim, 0) << "rank 1 not found";
+        ASSERT_EQ(::kill(victim, SIGKILL), 0);
+      });
+  EXPECT_NE(err.find("signal 9"), std::string::npos) << err;  // mpirun names the rank that died and how
+}
+
+// Rank 1 throws on its 12th candidate (the executor's fault injection: a rollout failing there): 11
+// evaluations are in the checkpoint, the job ends through MPI_Abort with the rank's one-line message.
+TEST(MpiTune, RankWhoseRolloutThrowsAbortsTheJobThenResumeEndsLikeUninterrupted) {
+  T3TUNE_REQUIRE_MPI();
+  const std::string err = InterruptThenResumeWithAnotherLayout(
+      "throw", {"-x", "T3TUNE_MPI_FAIL_AT=1:12"}, [](pid_t, const std::string&) {});
+  const std::string line = "t3tune: MPI rank 1: a rollout failed: injected by T3TUNE_MPI_FAIL_AT=1:12; aborting the job\n";
+  const size_t at = err.find(line);
+  EXPECT_NE(at, std::string::npos) << err;
+  EXPECT_EQ(err.find(line, at + 1), std::string::npos) << "the message is printed more than once:\n" << err;
+  EXPECT_EQ(err.find("t3tune: MPI rank 0"), std::string::npos) << err;  // rank 0 did not fail, it was ended
+  // (Open MPI then adds its own "MPI_ABORT was invoked on rank 1" notice, when its help system manages to.)
 }
 
 }  // namespace

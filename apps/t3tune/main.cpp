@@ -1,5 +1,6 @@
 // t3tune: identify a type-3 fuzzy model of a robot's dynamics, tune its controller, export it.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -7,6 +8,19 @@
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
+
+namespace {
+
+// Under mpirun every rank reads the same input and fails on it with the same message: rank 0 alone prints it.
+bool IsOtherMpiRank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    const char* v = std::getenv(name);
+    if (v != nullptr && std::atoi(v) > 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"t3tune: type-3 fuzzy identification, controller tuning and export for chained-form robots"};
@@ -36,7 +50,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "t3tune: error: %s (see --help)\n", t3tune::EscapeForMessage(e.what()).c_str());
     return 2;
   } catch (const t3tune::InputError& e) {
-    std::fprintf(stderr, "t3tune: error: %s\n", t3tune::EscapeForMessage(e.what(), 400).c_str());
+    if (!IsOtherMpiRank()) std::fprintf(stderr, "t3tune: error: %s\n", t3tune::EscapeForMessage(e.what(), 400).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "t3tune: internal error: %s\n", e.what());

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -29,6 +30,20 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
   std::fflush(stderr);
   MPI_Abort(MPI_COMM_WORLD, 1);
   std::abort();  // not reached
+}
+
+// Fault injection for the tests of the abort path (tests/mpi_cli_test.cpp): T3TUNE_MPI_FAIL_AT="R:K" makes
+// serving rank R throw, as a failing rollout would, on its K-th candidate (1-based). Unset: never.
+struct InjectedFailure {
+  int rank = -1;
+  long candidate = 0;
+};
+
+InjectedFailure InjectedFailureFromEnvironment() {
+  InjectedFailure f;
+  const char* v = std::getenv("T3TUNE_MPI_FAIL_AT");
+  if (v == nullptr || std::sscanf(v, "%d:%ld", &f.rank, &f.candidate) != 2) return InjectedFailure{};
+  return f;
 }
 
 class MpiExecutor : public ScenarioExecutor {
@@ -82,13 +97,18 @@ class MpiExecutor : public ScenarioExecutor {
     Prepare(problem);
     std::vector<double> x(static_cast<size_t>(num_vars_));
     const auto never = [] { return false; };
-    for (;;) {
+    const InjectedFailure injected = InjectedFailureFromEnvironment();
+    for (long candidate = 1;; ++candidate) {
       double command = kCommandStop;
       MPI_Bcast(&command, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
       if (command == kCommandStop) break;
       MPI_Bcast(x.data(), num_vars_, MPI_DOUBLE, 0, MPI_COMM_WORLD);
       std::vector<ScenarioOutcome> local;
       try {
+        if (injected.rank == rank_ && injected.candidate == candidate) {
+          throw std::runtime_error("injected by T3TUNE_MPI_FAIL_AT=" + std::to_string(rank_) + ":" +
+                                   std::to_string(candidate));
+        }
         EvaluateScenarioSubset(problem_, x, mine_, threads_, &local, never);
       } catch (const std::exception& e) {
         AbortJob(rank_, std::string("a rollout failed: ") + e.what());
