@@ -1,13 +1,15 @@
 // Distributed tuning throughput: `t3tune tune` on a 256-scenario generated spec (the case study, T = 10 s) as
 // 1 process x 2 threads against mpirun -np 2 x 1 thread (target: rollouts/s within 10 %), with the bytes rank 0
 // exchanges per evaluation and its idle fraction (time waiting for the other rank / session time), all read
-// from the runs' session.json. Layouts alternate (1x2, 2x1, 1x2, ...) and the table keeps the fastest run of
-// each (the least disturbed on a shared machine) and shows the slowest, and the least CPU time per rollout (user
-// + system of all the run's processes: steadier than wall time on a loaded machine). It also prints the
-// per-rollout cost (core-seconds) and the checkpoint's size per outcome that docs/distributed.md projects from.
+// from the runs' session.json. The machine may be shared, so the layouts are measured interleaved: repetition
+// r runs both back to back (1x2 then 2x1 on even r, the other order on odd r) and gives one ratio of their
+// rates; load that drifts slowly hits both runs of a pair alike, and the median ratio over the repetitions is
+// the figure. It also prints the least CPU time per rollout (user + system of all the run's processes: steadier
+// than wall time on a loaded machine), and the checkpoint's size per outcome that docs/distributed.md
+// projects from.
 //
-//   build/bench/mpi_bench                          # 3 runs per layout, 3 evaluations + the initial point each
-//   build/bench/mpi_bench --repeat 5 --evaluations 6 --scenarios 256
+//   build/bench/mpi_bench                          # 5 pairs, 3 evaluations + the initial point per run
+//   build/bench/mpi_bench --repeat 7 --evaluations 6 --scenarios 256
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,7 +97,7 @@ Measured RunOnce(const Layout& l, const std::string& spec, int evaluations, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeat = 3, evaluations = 3, scenarios = 256;
+  int repeat = 5, evaluations = 3, scenarios = 256;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--repeat") == 0) repeat = std::atoi(argv[i + 1]);
     else if (std::strcmp(argv[i], "--evaluations") == 0) evaluations = std::atoi(argv[i + 1]);
@@ -127,37 +129,52 @@ int main(int argc, char** argv) {
                                 "algorithm: SBPLX\n");
   const std::vector<Layout> layouts = {{1, 2}, {2, 1}};
   std::vector<std::vector<Measured>> runs(layouts.size());
+  std::vector<double> ratios;  // per repetition: 2 x 1 rate / 1 x 2 rate
   for (int r = 0; r < repeat; ++r) {
-    for (size_t l = 0; l < layouts.size(); ++l) runs[l].push_back(RunOnce(layouts[l], spec, evaluations, work));
+    for (size_t k = 0; k < layouts.size(); ++k) {
+      const size_t l = r % 2 == 0 ? k : layouts.size() - 1 - k;
+      runs[l].push_back(RunOnce(layouts[l], spec, evaluations, work));
+    }
+    ratios.push_back(runs[1].back().rollouts_per_second / runs[0].back().rollouts_per_second);
   }
-  std::printf("%d scenarios (T = 10 s), %d evaluations + the initial point per run, fastest / slowest of %d runs\n",
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  std::printf("%d scenarios (T = 10 s), %d evaluations + the initial point per run, %d interleaved pairs\n",
               scenarios, evaluations, repeat);
-  std::printf("| layout | rollouts/s (fastest) | rollouts/s (slowest) | CPU ms per rollout (least) | bytes per "
-              "evaluation | rank 0 idle |\n");
+  std::printf("| layout | rollouts/s (median) | min - max | CPU ms per rollout (least) | bytes per evaluation | "
+              "rank 0 idle (median) |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  std::vector<Measured> best;
+  std::vector<double> median_rate;
   for (size_t l = 0; l < layouts.size(); ++l) {
-    const auto by_rate = [](const Measured& a, const Measured& b) { return a.rollouts_per_second < b.rollouts_per_second; };
-    const Measured fast = *std::max_element(runs[l].begin(), runs[l].end(), by_rate);
-    const Measured slow = *std::min_element(runs[l].begin(), runs[l].end(), by_rate);
-    best.push_back(fast);
+    std::vector<double> rate, idle;
     double least_cpu = 1e300;
-    for (const Measured& m : runs[l]) least_cpu = std::min(least_cpu, m.cpu_seconds_per_rollout);
-    std::printf("| %d rank(s) x %d thread(s) | %.1f | %.1f | %.2f | %.0f | %.1f %% |\n", layouts[l].ranks,
-                layouts[l].threads, fast.rollouts_per_second, slow.rollouts_per_second, 1e3 * least_cpu,
-                fast.bytes_per_evaluation, 100.0 * fast.idle_fraction);
+    for (const Measured& m : runs[l]) {
+      rate.push_back(m.rollouts_per_second);
+      idle.push_back(m.idle_fraction);
+      least_cpu = std::min(least_cpu, m.cpu_seconds_per_rollout);
+    }
+    median_rate.push_back(median(rate));
+    std::printf("| %d rank(s) x %d thread(s) | %.1f | %.1f - %.1f | %.2f | %.0f | %.1f %% |\n", layouts[l].ranks,
+                layouts[l].threads, median(rate), *std::min_element(rate.begin(), rate.end()),
+                *std::max_element(rate.begin(), rate.end()), 1e3 * least_cpu, runs[l][0].bytes_per_evaluation,
+                100.0 * median(idle));
   }
-  const double ratio = best[1].rollouts_per_second / best[0].rollouts_per_second;
-  std::printf("2 ranks x 1 thread / 1 rank x 2 threads: %.3f (target: within 10 %%: %s)\n", ratio,
+  const double ratio = median(ratios);
+  std::printf("2 ranks x 1 thread / 1 rank x 2 threads, per pair:");
+  for (double q : ratios) std::printf(" %.3f", q);
+  std::printf("\nmedian ratio %.3f (target: within 10 %%: %s)\n", ratio,
               std::abs(ratio - 1.0) <= 0.10 ? "met" : "NOT met");
   double cpu = 1e300;
   for (const auto& l : runs) {
     for (const Measured& m : l) cpu = std::min(cpu, m.cpu_seconds_per_rollout);
   }
-  std::printf("per rollout: %.2f ms of one core by the wall clock (2 cores / the fastest 1 x 2 rate), %.2f ms of "
+  std::printf("per rollout: %.2f ms of one core by the wall clock (2 cores / the median 1 x 2 rate), %.2f ms of "
               "CPU time (user + system of the run's processes, setup included; least of all runs)\n",
-              1e3 * 2.0 / best[0].rollouts_per_second, 1e3 * cpu);
-  std::printf("checkpoint.json: %.0f bytes per scenario outcome\n", best[0].checkpoint_bytes_per_outcome);
+              1e3 * 2.0 / median_rate[0], 1e3 * cpu);
+  std::printf("checkpoint.json: %.0f bytes per scenario outcome\n", runs[0][0].checkpoint_bytes_per_outcome);
   fs::remove_all(work);
   return 0;
 }
