@@ -6,6 +6,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -32,6 +33,50 @@
 
 namespace t3tune::python {
 namespace {
+
+// Runs `work` on a worker thread while this thread, without the GIL, waits for it and checks for Ctrl-C every
+// 50 ms. Ctrl-C sets *cancel, which the work polls (it then ends with Cancelled), and once the worker has
+// ended KeyboardInterrupt is raised naming `what`; the caller writes nothing. Any other exception of the work,
+// or of a Python signal handler, propagates as it is.
+void RunInterruptibly(const std::string& what, std::atomic<bool>* cancel, const std::function<void()>& work) {
+  std::mutex mutex;
+  std::condition_variable ended;
+  bool done = false;
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    ended.notify_one();
+  });
+  std::optional<py::error_already_set> signal_error;
+  for (bool finished = false; !finished;) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(mutex);
+      ended.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; });
+      finished = done;
+    }
+    if (!signal_error && PyErr_CheckSignals() != 0) {
+      signal_error.emplace();  // takes the pending exception
+      *cancel = true;
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    worker.join();
+  }
+  if (signal_error) {
+    if (!signal_error->matches(PyExc_KeyboardInterrupt)) throw std::move(*signal_error);
+    PyErr_SetString(PyExc_KeyboardInterrupt, (what + ": interrupted by Ctrl-C; nothing written").c_str());
+    throw py::error_already_set();
+  }
+  if (error) std::rethrow_exception(error);
+}
 
 // A str with neither a newline nor a ':' is a path; other strs are YAML text (a one-line mapping has a ':').
 bool IsYamlText(py::object value) {
@@ -118,17 +163,16 @@ py::tuple Identify(py::object data, py::object columns, const std::string& type,
   o.lower_width_factor = lower_width;
   o.differentiator.half_window_steps = half_window;
   o.progress = progress;
-  const IdentifyOptions options = c.Resolve();  // checked before the log is read, as on the command line
+  IdentifyOptions options = c.Resolve();  // checked before the log is read, as on the command line
   const IdentLog log = IdentLogFromPython(data, columns);
   const std::string out_path = out.is_none() ? "" : PathFromPython(out, "out");
   const std::string report_path = report.is_none() ? (out_path.empty() ? "" : out_path + ".report.json")
                                                    : PathFromPython(report, "report");
   IdentifySummary summary;
   std::optional<FlsModel> model;
-  {
-    py::gil_scoped_release release;
-    model = t3tune::Identify(log, options, &summary);
-  }
+  std::atomic<bool> cancel{false};
+  options.cancel = &cancel;
+  RunInterruptibly("identify", &cancel, [&] { model = t3tune::Identify(log, options, &summary); });
   const nlohmann::json report_json = c.Report(summary, out_path);
   if (!out_path.empty()) WriteModelFile(out_path, *model);
   if (!report_path.empty()) WriteJsonFileAtomic(report_path, report_json);
@@ -163,10 +207,8 @@ py::dict Simulate(py::object config, py::object preset, py::object params, py::o
   const std::string dir = out_dir.is_none() ? "" : PathFromPython(out_dir, "out_dir");
   Trajectory trajectory;
   SimulateJob job;
-  {
-    py::gil_scoped_release release;
-    job = RunSimulateJob(sim, &trajectory);
-  }
+  std::atomic<bool> cancel{false};
+  RunInterruptibly("simulate", &cancel, [&] { job = RunSimulateJob(sim, &trajectory, &cancel); });
   const CsvTable table = TrajectoryToCsv(trajectory);
   if (!dir.empty()) {
     WriteCsvAtomic(dir + "/trajectory.csv", table);
@@ -356,7 +398,8 @@ The keyword options are the command line's (--type, --inputs, --mfs, --method, -
 out / report: when given, the model file and the report JSON are written as the command line writes them
   (report defaults to OUT.report.json).
 Returns (model, report): a Model and the report dict (RMSEs, Ceres summary, times, options).
-Runs without the GIL. Raises InputError for bad options or data.)doc");
+Runs without the GIL. Raises InputError for bad options or data; Ctrl-C stops it within one Ceres iteration
+and raises KeyboardInterrupt, writing nothing.)doc");
 
   m.def("simulate", &Simulate, py::arg("config") = py::none(), py::kw_only(), py::arg("preset") = py::none(),
         py::arg("params") = py::none(), py::arg("out_dir") = py::none(),
@@ -370,7 +413,8 @@ params: a parameter file / tuned.json path, or a dict {"gains": {name: value}} a
 out_dir: when given, writes out_dir/trajectory.csv and out_dir/summary.json as the command line does.
 Returns {"trajectory": {column: 1-D float64 array} (t, z1..z3, zd1..zd3, e1..e3, u1, u2, ..., Fhat, F_true,
   saturated), "summary": dict (tracking_rmse, energy, status, diverged, ..., scenario, controller)}.
-A diverging run is a status in the summary, not an exception. Runs without the GIL.)doc");
+A diverging run is a status in the summary, not an exception. Runs without the GIL; Ctrl-C stops it within
+one control period and raises KeyboardInterrupt, writing nothing.)doc");
 
   m.def("tune", &Tune, py::arg("spec") = py::none(), py::kw_only(), py::arg("config") = py::none(),
         py::arg("out_dir") = py::none(), py::arg("threads") = 0, py::arg("seed") = py::none(),

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "cli_checks.hpp"
+#include "sigint_flag.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/ident/bootstrap_ensemble.hpp"
@@ -111,6 +112,9 @@ void RunIdentify(IdentifyCommandOptions o) {
   CheckOutputFile(o.out_path, "--out");
   if (!o.report_path.empty()) CheckOutputFile(o.report_path, "--report");
   IdentifyOptions options = o.choices.Resolve();
+  // Ctrl-C: every fit polls the flag; the Cancelled thrown reaches main() before any file is written.
+  const SigintFlag interrupted;
+  options.cancel = interrupted.get();
   std::string why;
   const bool bootstrap = o.bootstrap.num_models != -1;
   if (bootstrap) {

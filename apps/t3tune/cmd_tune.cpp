@@ -1,7 +1,5 @@
 // t3tune tune [--config C] [--spec S] --out DIR [--threads N] [--seed S] [--max-evaluations N] [--algorithm A]
 //             [--resume]
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -9,6 +7,7 @@
 
 #include "commands.hpp"
 #include "cli_checks.hpp"
+#include "sigint_flag.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
@@ -21,21 +20,11 @@
 namespace t3tune::app {
 namespace {
 
-constexpr int kExitInterrupted = 130;  // the shell's convention for "ended by SIGINT"
-
 struct TuneCliOptions {
   std::string config_path, spec_path;
   TuneOverrides overrides;
   bool quiet = false;
 };
-
-// Lock-free, so setting it from the signal handler is safe.
-std::atomic<bool> g_stop{false};
-
-extern "C" void OnSigint(int) {
-  g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
-}
 
 void RunTune(const TuneCliOptions& o) {
   CheckOutputDirectory(o.overrides.out_dir, "--out");
@@ -44,7 +33,6 @@ void RunTune(const TuneCliOptions& o) {
   TuneOverrides overrides = o.overrides;
   overrides.show_progress = !o.quiet;
   TuneOptions options = TuneOptionsFor(spec, overrides, spec_path);
-  options.stop_flag = &g_stop;
 
   // Under mpirun every rank reads the spec (above) itself; ranks > 0 then only simulate their share of each
   // candidate's scenarios, rank 0 runs the optimiser and alone writes files (checkpoint included).
@@ -56,15 +44,11 @@ void RunTune(const TuneCliOptions& o) {
   }
   options.executor = executor.get();
   TuneSummary summary;
-  g_stop = false;
-  auto* previous = std::signal(SIGINT, OnSigint);
-  try {
+  {
+    const SigintFlag interrupted;
+    options.stop_flag = interrupted.get();
     Tune(options, &problem, &summary);
-  } catch (...) {
-    std::signal(SIGINT, previous);
-    throw;
   }
-  std::signal(SIGINT, previous);
 
   executor.reset();  // the other ranks stop (and MPI is finalised) before any exit below
   if (summary.history.empty()) {

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "sigint_flag.hpp"
+#include "t3tune/core/cancel.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
 
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
   } catch (const t3tune::InputError& e) {
     if (!IsOtherMpiRank()) std::fprintf(stderr, "t3tune: error: %s\n", t3tune::EscapeForMessage(e.what(), 400).c_str());
     return 2;
+  } catch (const t3tune::Cancelled& e) {
+    std::fprintf(stderr, "t3tune: %s by Ctrl-C (SIGINT); nothing written\n", e.what());
+    return t3tune::app::kExitInterrupted;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "t3tune: internal error: %s\n", e.what());
     return 1;

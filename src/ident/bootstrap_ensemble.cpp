@@ -109,6 +109,7 @@ BootstrapResult BootstrapEnsemble(const IdentData& d, const IdentifyOptions& o, 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(b.num_threads)
   for (long k = 0; k < static_cast<long>(count); ++k) {
     const size_t i = static_cast<size_t>(k);
+    if (IsCancelled(o.cancel)) continue;  // thrown below, once the loop is done
     IdentifyOptions fit = o;
     fit.num_threads = 1;
     try {
@@ -117,6 +118,7 @@ BootstrapResult BootstrapEnsemble(const IdentData& d, const IdentifyOptions& o, 
       errors[i] = e.what();
     }
   }
+  ThrowIfCancelled(o.cancel, "identify");
   for (const std::string& e : errors) {
     if (!e.empty()) throw InputError(e);
   }

@@ -300,11 +300,24 @@ bool NoWorse(const Criterion& fit, const Criterion& start, bool on_validation) {
   return !on_validation || !start.has_validation || fit.validation <= start.validation;
 }
 
+// Ends the Levenberg-Marquardt iterations once the caller's cancel flag is set (the stage then throws).
+class CancelCallback : public ceres::IterationCallback {
+ public:
+  explicit CancelCallback(const std::atomic<bool>* flag) : flag_(flag) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return IsCancelled(flag_) ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::atomic<bool>* flag_;
+};
+
 // One Levenberg-Marquardt fit of a model of o.type (its slices: o.slices or the type's defaults) from
 // `start` (nullptr: the grid and least-squares initial guess). Returns the fit, or `start` when the fit is
 // worse on the training or the validation samples (`kept_start` in the stage report).
 FlsModel FitStage(const IdentData& d, const IdentifyOptions& o, const FlsModel* start, const std::string& start_name,
                   IdentifySummary* s) {
+  ThrowIfCancelled(o.cancel, "identify");
   const Clock::time_point begin = Clock::now();
   const int n = d.NumInputs();
   std::vector<double> x_train, y_train;
@@ -434,7 +447,10 @@ FlsModel FitStage(const IdentData& d, const IdentifyOptions& o, const FlsModel* 
   so.parameter_tolerance = o.parameter_tolerance;
   so.minimizer_progress_to_stdout = o.progress;
   so.logging_type = o.progress ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  CancelCallback cancel(o.cancel);
+  if (o.cancel != nullptr) so.callbacks.push_back(&cancel);
   if (o.fit_shape || o.method == IdentMethod::kOutputError) ceres::Solve(so, &problem, &s->solver);
+  ThrowIfCancelled(o.cancel, "identify");
   if (projected && !projection->Consequents(shape.data(), cons.data())) {
     throw InputError(d.source + ": the least-squares problem for the consequents became singular");
   }

@@ -196,6 +196,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o.num_threads)
   for (long k = 0; k < static_cast<long>(tasks.size()); ++k) {
     const size_t i = static_cast<size_t>(k);
+    if (IsCancelled(o.base.cancel)) continue;  // thrown below, once the loop is done
     IdentifyOptions fit = CandidateOptions(o.base, groups[static_cast<size_t>(tasks[i].first)].top);
     fit.num_threads = 1;
     fit.nested = true;
@@ -206,6 +207,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
       errors[i] = e.what();
     }
   }
+  ThrowIfCancelled(o.base.cancel, "identify");
   for (const std::string& e : errors) {
     if (!e.empty()) throw InputError(e);  // the first in task order: the same message for any thread count
   }

@@ -128,6 +128,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
   };
 
   for (int k = 0; k <= n; ++k) {
+    ThrowIfCancelled(ws->cancel, "simulate");
     const double t = k * scenario.ts;
     const double norm_e = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
     bool finite = std::isfinite(norm_e);

@@ -1,8 +1,11 @@
 # Shared fixtures of the Python tests (run by ctest as `python_bindings`, with PYTHONPATH at the built module,
 # T3TUNE_BINARY the built program and T3TUNE_SOURCE_DIR the source tree).
+import contextlib
 import os
 import pathlib
+import signal
 import subprocess
+import threading
 
 import numpy as np
 import pytest
@@ -46,3 +49,14 @@ def read_csv_columns(path):
     names = lines[0].strip().split(",")
     values = np.array([[float(c) for c in l.strip().split(",")] for l in lines[1:]], dtype=np.float64)
     return {n: values[:, i].copy() for i, n in enumerate(names)}
+
+
+@contextlib.contextmanager
+def ctrl_c_after(seconds):
+    """Sends SIGINT to this process (as Ctrl-C in a terminal) `seconds` after entering, from another thread."""
+    timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()

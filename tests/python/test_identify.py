@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import t3tune
 
-from conftest import DATA_DIR, DATASETS_DIR, cli_error_line, read_csv_columns
+from conftest import DATA_DIR, DATASETS_DIR, cli_error_line, ctrl_c_after, read_csv_columns
 
 LOG = DATASETS_DIR / "case_study_var0.1.csv"
 # A few iterations of the documented case-study settings (one thread: Ceres' result is then deterministic).
@@ -76,3 +76,11 @@ def test_bad_options_have_the_cli_message(cli):
     with pytest.raises(t3tune.InputError) as e:
         t3tune.identify(DATA_DIR / "logs" / "time_repeated.csv")
     assert str(e.value) == cli_error_line(p)
+
+
+def test_ctrl_c_stops_an_identification_and_writes_nothing(tmp_path):
+    # Nested T3 by output error on the case-study log: minutes of fitting, so the signal lands inside it.
+    with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt, match="^identify: interrupted by Ctrl-C; nothing written$"):
+        t3tune.identify(LOG, type="t3", method="output", max_iterations=1000, threads=1, out=tmp_path / "m.json")
+    assert not (tmp_path / "m.json").exists() and not (tmp_path / "m.json.report.json").exists()
+

@@ -1,11 +1,12 @@
 # simulate: from a file, a dict or YAML text, against `t3tune simulate`.
 import json
+import time
 
 import numpy as np
 import pytest
 import t3tune
 
-from conftest import DATA_DIR, cli_error_line, read_csv_columns
+from conftest import DATA_DIR, cli_error_line, ctrl_c_after, read_csv_columns
 
 CONFIG = DATA_DIR / "configs" / "short.yaml"
 # The same content as short.yaml, as a dict.
@@ -68,3 +69,13 @@ def test_simulate_bad_config_has_the_cli_message(cli, tmp_path):
         t3tune.simulate({"scenario": {"t_finale": 1.0}})
     with pytest.raises(t3tune.InputError, match="preset: 'fast' is not one of default, paper"):
         t3tune.simulate(preset="fast")
+
+
+def test_ctrl_c_stops_a_simulation_and_writes_nothing(tmp_path):
+    # 200 s of the case study at 1 000 RK4 steps per control period: far longer than the 0.5 s to the signal.
+    long_run = {"scenario": {"t_final": 200.0, "dt": 1e-6}}
+    start = time.monotonic()
+    with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt, match="^simulate: interrupted by Ctrl-C; nothing written$"):
+        t3tune.simulate(long_run, out_dir=tmp_path / "run")
+    assert time.monotonic() - start < 60
+    assert not (tmp_path / "run").exists()

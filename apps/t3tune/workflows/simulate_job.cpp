@@ -31,8 +31,9 @@ void ApplySimulateParamsJson(const nlohmann::json& j, const std::string& params_
   }
 }
 
-SimulateJob RunSimulateJob(const SimConfig& config, Trajectory* trajectory) {
+SimulateJob RunSimulateJob(const SimConfig& config, Trajectory* trajectory, const std::atomic<bool>* cancel) {
   RolloutWorkspace ws(config.controller);
+  ws.cancel = cancel;
   SimulateJob job;
   job.result = Simulate(config.controller, config.scenario, &ws, trajectory);
   const RolloutResult& r = job.result;

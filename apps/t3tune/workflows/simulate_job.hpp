@@ -7,6 +7,7 @@
 //   SimulateJob job = RunSimulateJob(config, &traj);       // job.summary is summary.json
 #pragma once
 
+#include <atomic>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,9 @@ struct SimulateJob {
   nlohmann::json summary;  // metrics, status, preset, integrator, the scenario and the controller
 };
 
-// One closed-loop rollout of the config; records every grid point into *trajectory when given.
-SimulateJob RunSimulateJob(const SimConfig& config, Trajectory* trajectory);
+// One closed-loop rollout of the config; records every grid point into *trajectory when given. Setting
+// *cancel stops it within one control period with Cancelled (core/cancel.hpp).
+SimulateJob RunSimulateJob(const SimConfig& config, Trajectory* trajectory,
+                           const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace t3tune

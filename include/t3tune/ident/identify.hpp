@@ -21,12 +21,14 @@
 // y and, when the log has F_true, against the truth.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
 #include <ceres/solver.h>
 #include <nlohmann/json.hpp>
 
+#include "t3tune/core/cancel.hpp"
 #include "t3tune/core/enum_names.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
 #include "t3tune/ident/fls_regularisation.hpp"
@@ -104,6 +106,9 @@ struct IdentifyOptions {
   int substeps = 1;                  // output error: RK4 steps per sampling interval (>= 1)
   int samples_per_block = 128;       // equation error: samples per Ceres residual block (>= 1)
   bool progress = false;             // Ceres per-iteration lines on stdout
+  // Set by the caller to stop: polled per Ceres iteration, stage, fold and bootstrap model; the call then
+  // throws Cancelled (core/cancel.hpp). Null: never.
+  const std::atomic<bool>* cancel = nullptr;
 
   bool IsValid(std::string* why) const;
   std::vector<int> MfsPerInput() const;  // mfs expanded to one entry per input

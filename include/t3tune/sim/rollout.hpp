@@ -19,9 +19,11 @@
 // scenario failing IsValid, a workspace built for an estimator of another size) throw std::invalid_argument.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 
+#include "t3tune/core/cancel.hpp"
 #include "t3tune/core/enum_names.hpp"
 #include "t3tune/control/controller.hpp"
 #include "t3tune/control/controller_interface.hpp"
@@ -60,6 +62,9 @@ class LoopWorkspace {
   // This thread's copy of the scenario's plant, cloned when the scenario's plant changes.
   const UnknownDynamics& PlantFor(const Scenario& scenario);
   std::unique_ptr<CvodeStepper> cvode;  // created on first CVODE rollout
+  // Set by the caller to stop a long rollout: polled once per control period, Simulate then throws Cancelled
+  // (core/cancel.hpp). Null: never.
+  const std::atomic<bool>* cancel = nullptr;
 
  private:
   PlantPtr source_;  // held, so that its address cannot be reused by another plant while cached
