@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <exception>
 #include <filesystem>
@@ -21,6 +22,8 @@
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "t3tune/io/sim_config.hpp"
@@ -113,9 +116,10 @@ YamlSource ReadYamlArgument(py::object value, const std::string& what) {
   return y;
 }
 
-IdentLog IdentLogFromPython(py::object data, py::object columns) {
-  if (IsPathLike(data)) return ReadIdentLog(PathFromPython(data, "data"));
-  if (IsMapping(data)) return IdentLogFromTable(TableFromColumns(data, "data"), "data", 0);
+// The log of identify's data argument, converted to the chained form when choices.frame is "unicycle".
+IdentLog IdentLogFromPython(py::object data, py::object columns, const IdentifyChoices& choices) {
+  if (IsPathLike(data)) return choices.ReadLog(PathFromPython(data, "data"));
+  if (IsMapping(data)) return choices.LogFromTable(TableFromColumns(data, "data"), "data");
   // A 2-D array with the column names.
   const py::array a = Float64Array(data, "data");
   if (a.ndim() != 2) {
@@ -133,14 +137,19 @@ IdentLog IdentLogFromPython(py::object data, py::object columns) {
     d[py::str(names[c])] = a[py::make_tuple(py::slice(py::none(), py::none(), py::none()), py::int_(c))];
   }
   if (d.size() != names.size()) throw InputError("data: a column name is given twice");
-  return IdentLogFromTable(TableFromColumns(d, "data"), "data", 0);
+  return choices.LogFromTable(TableFromColumns(d, "data"), "data");
 }
 
 py::tuple Identify(py::object data, py::object columns, const std::string& type, const std::vector<std::string>& inputs,
                    const std::vector<int>& mfs, const std::string& method, const std::string& frame,
                    const std::string& loss, double loss_scale, int threads, const std::string& derivatives, bool joint,
                    int max_iterations, int window, double smoothing, double interaction, double shape_prior,
-                   double upper_width, double lower_width, double half_window, bool progress, py::object out,
+                   double upper_width, double lower_width, double half_window, bool progress,
+                   const std::string& chart, const std::vector<double>& wheels, double block,
+                   bool auto_window, bool select, const std::vector<std::string>& select_types,
+                   const std::vector<int>& select_mfs, const std::vector<double>& select_regularisations,
+                   const std::vector<std::string>& select_methods, int folds, std::uint64_t seed, long max_fits,
+                   py::object table, py::object bootstrap, std::uint64_t bootstrap_seed, py::object out,
                    py::object report) {
   IdentifyChoices c;
   c.type = type;
@@ -150,6 +159,8 @@ py::tuple Identify(py::object data, py::object columns, const std::string& type,
   c.frame = frame;
   c.loss = loss;
   c.derivatives = derivatives;
+  c.chart = chart;
+  c.wheels = wheels;
   IdentifyOptions& o = c.identify;
   o.loss_scale = loss_scale;
   o.num_threads = threads;
@@ -163,15 +174,62 @@ py::tuple Identify(py::object data, py::object columns, const std::string& type,
   o.lower_width_factor = lower_width;
   o.differentiator.half_window_steps = half_window;
   o.progress = progress;
+  o.split.block_seconds = block;
+  o.choose_half_window = auto_window;
   IdentifyOptions options = c.Resolve();  // checked before the log is read, as on the command line
-  const IdentLog log = IdentLogFromPython(data, columns);
+  BootstrapOptions boot{-1};
+  if (!bootstrap.is_none()) {
+    boot.num_models = bootstrap.cast<int>();
+    boot.seed = bootstrap_seed;
+    boot.num_threads = options.num_threads;
+    std::string why;
+    if (!boot.IsValid(&why)) throw InputError("bootstrap: " + why);
+    if (select) throw InputError("bootstrap and select: run the selection first, then bootstrap its choice");
+  }
+  const IdentLog log = IdentLogFromPython(data, columns, c);
   const std::string out_path = out.is_none() ? "" : PathFromPython(out, "out");
   const std::string report_path = report.is_none() ? (out_path.empty() ? "" : out_path + ".report.json")
                                                    : PathFromPython(report, "report");
-  IdentifySummary summary;
-  std::optional<FlsModel> model;
   std::atomic<bool> cancel{false};
   options.cancel = &cancel;
+  if (boot.num_models != -1) {
+    // As --bootstrap: the models on resamples of the log's time blocks; out is the ensemble's index.
+    BootstrapResult r;
+    RunInterruptibly("identify", &cancel, [&] {
+      const IdentData d = PrepareIdentData(log, options.inputs, options.differentiator, options.split, options.frame);
+      r = BootstrapEnsemble(d, options, boot);
+    });
+    if (!out_path.empty()) WriteBootstrapEnsemble(out_path, r);
+    py::list models;
+    for (FlsModel& m : r.models) models.append(PyModel(std::move(m)));
+    py::dict info;
+    info["num_blocks"] = r.num_blocks;
+    info["seed"] = r.seed;
+    info["drawn_blocks"] = r.drawn_blocks;
+    return py::make_tuple(models, info);
+  }
+  if (select) {
+    // As --select: the cross-validated choice refitted on the whole log; with out, the model, the candidate
+    // table (default OUT.candidates.csv) and the report are written as the command line writes them.
+    SelectionChoices choices;
+    choices.types = select_types;
+    choices.methods = select_methods;
+    choices.selection.mfs = select_mfs;
+    choices.selection.regularisations = select_regularisations;
+    choices.selection.folds = folds;
+    choices.selection.seed = seed;
+    choices.selection.max_fits = max_fits;
+    const std::string table_path =
+        table.is_none() ? (out_path.empty() ? "" : out_path + ".candidates.csv") : PathFromPython(table, "table");
+    SelectJob job;
+    RunInterruptibly("identify", &cancel, [&] { job = RunSelectJob(log, options, choices, out_path, table_path); });
+    if (!out_path.empty()) WriteModelFile(out_path, job.result.model);
+    if (!table_path.empty()) WriteFileAtomic(table_path, job.result.TableCsv());
+    if (!report_path.empty()) WriteJsonFileAtomic(report_path, job.report);
+    return py::make_tuple(PyModel(std::move(job.result.model)), PythonFromJson(job.report));
+  }
+  IdentifySummary summary;
+  std::optional<FlsModel> model;
   RunInterruptibly("identify", &cancel, [&] { model = t3tune::Identify(log, options, &summary); });
   const nlohmann::json report_json = c.Report(summary, out_path);
   if (!out_path.empty()) WriteModelFile(out_path, *model);
@@ -377,6 +435,7 @@ std::vector<std::string> Export(py::object params, py::object preset, py::object
 
 void BindWorkflows(py::module_& m) {
   const IdentifyOptions d;  // the defaults, shared with the command line
+  const SelectionOptions ds;
   m.def("identify", &Identify, py::arg("data"), py::arg("columns") = py::none(), py::kw_only(),
         py::arg("type") = "t1", py::arg("inputs") = std::vector<std::string>{"z1", "z2", "z3"},
         py::arg("mfs") = std::vector<int>{3}, py::arg("method") = "equation", py::arg("frame") = "plant",
@@ -386,6 +445,12 @@ void BindWorkflows(py::module_& m) {
         py::arg("interaction") = d.regularisation.interaction, py::arg("shape_prior") = d.regularisation.shape,
         py::arg("upper_width") = d.upper_width_factor, py::arg("lower_width") = d.lower_width_factor,
         py::arg("half_window") = d.differentiator.half_window_steps, py::arg("progress") = false,
+        py::arg("chart") = "x", py::arg("wheels") = std::vector<double>{}, py::arg("block") = d.split.block_seconds, py::arg("auto_window") = false, py::arg("select") = false,
+        py::arg("select_types") = std::vector<std::string>{"t1", "t2", "t3"}, py::arg("select_mfs") = ds.mfs,
+        py::arg("select_regularisations") = ds.regularisations,
+        py::arg("select_methods") = std::vector<std::string>{"equation"}, py::arg("folds") = ds.folds,
+        py::arg("seed") = ds.seed, py::arg("max_fits") = ds.max_fits, py::arg("table") = py::none(),
+        py::arg("bootstrap") = py::none(), py::arg("bootstrap_seed") = BootstrapOptions().seed,
         py::arg("out") = py::none(), py::arg("report") = py::none(),
         R"doc(Fits a T1/T2/T3 FLS model of F + d (frame='error': F(z) - F(zd) + d) to a log, as `t3tune identify`.
 
@@ -394,10 +459,17 @@ data: a CSV path (the command line's --data), a dict {column: 1-D float64 array}
   from 1 in messages ("data:17: column 't': ...").
 The keyword options are the command line's (--type, --inputs, --mfs, --method, --frame, --loss, --loss-scale,
   --threads, --derivatives, --joint, --max-iterations, --window, --smoothing, --interaction, --shape-prior,
-  --upper-width, --lower-width, --half-window, --progress) with the same defaults.
+  --upper-width, --lower-width, --half-window, --progress, --chart, --wheels, --block, --auto-window) with the
+  same defaults; frame='unicycle' converts a robot-coordinates log (a path, columns or an array) first.
+select=True: as --select, the type, MFs, regularisation and method chosen by cross-validation over
+  select_types, select_mfs, select_regularisations, select_methods (--select-*), folds, seed, max_fits, then
+  refitted on the whole log; table: the candidate CSV (default OUT.candidates.csv when out is given).
+bootstrap=N: as --bootstrap N (bootstrap_seed: --bootstrap-seed), N models on resamples of the log's time
+  blocks; out is then the ensemble's index. Returns ([Model] * N, {"num_blocks", "seed", "drawn_blocks"}).
 out / report: when given, the model file and the report JSON are written as the command line writes them
   (report defaults to OUT.report.json).
-Returns (model, report): a Model and the report dict (RMSEs, Ceres summary, times, options).
+Returns (model, report): a Model and the report dict (RMSEs, Ceres summary, times, options; with select, the
+  candidates and the choice).
 Runs without the GIL. Raises InputError for bad options or data; Ctrl-C stops it within one Ceres iteration
 and raises KeyboardInterrupt, writing nothing.)doc");
 

@@ -45,8 +45,12 @@ def identify(data: Union[PathLike, Mapping[str, Any], FloatArray], columns: Opti
              threads: int = ..., derivatives: str = "analytic", joint: bool = False, max_iterations: int = ...,
              window: int = ..., smoothing: float = ..., interaction: float = ..., shape_prior: float = ...,
              upper_width: float = ..., lower_width: float = ..., half_window: float = ...,
-             progress: bool = False, out: Optional[PathLike] = None,
-             report: Optional[PathLike] = None) -> Tuple[Model, dict]: ...
+             progress: bool = False, chart: str = "x", wheels: Sequence[float] = (), block: float = ..., auto_window: bool = False, select: bool = False,
+             select_types: Sequence[str] = ("t1", "t2", "t3"), select_mfs: Sequence[int] = ...,
+             select_regularisations: Sequence[float] = ..., select_methods: Sequence[str] = ("equation",),
+             folds: int = ..., seed: int = ..., max_fits: int = ..., table: Optional[PathLike] = None,
+             bootstrap: Optional[int] = None, bootstrap_seed: int = ..., out: Optional[PathLike] = None,
+             report: Optional[PathLike] = None) -> Tuple[Union[Model, list[Model]], dict]: ...
 
 def simulate(config: Union[None, Mapping[str, Any], str, os.PathLike] = None, *, preset: Optional[str] = None,
              params: Union[None, PathLike, Mapping[str, Any]] = None,

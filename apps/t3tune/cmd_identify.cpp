@@ -35,8 +35,7 @@ struct IdentifyCommandOptions {
   bool full = false;
   // --select
   bool select = false;
-  SelectionOptions selection;
-  std::vector<std::string> select_types = {"t1", "t2", "t3"}, select_methods = {"equation"};
+  SelectionChoices selection;
   std::string table_path, plot_path;
   // --bootstrap N (-1: off)
   BootstrapOptions bootstrap{-1};
@@ -64,43 +63,18 @@ void PlotCandidates(const std::string& path, const SelectionResult& r) {
   WritePngFigure(path, {p});
 }
 
-void RunSelect(IdentifyCommandOptions& o, IdentifyOptions identify, const IdentLog& log) {
-  o.selection.base = identify;
-  o.selection.num_threads = identify.num_threads;
-  o.selection.types.clear();
-  for (const std::string& t : o.select_types) {
-    FlsType type;
-    if (!StringToFlsType(t, &type)) throw InputError("--select-types: expected t1, t2 or t3, got '" + t + "'");
-    o.selection.types.push_back(type);
-  }
-  o.selection.methods.clear();
-  for (const std::string& m : o.select_methods) {
-    IdentMethod method;
-    if (!StringToIdentMethod(m, &method)) throw InputError("--select-methods: expected equation or output, got '" + m + "'");
-    o.selection.methods.push_back(method);
-  }
-  std::string why;
-  if (!o.selection.IsValid(&why)) throw InputError("identify --select: " + why);
-  if (identify.choose_half_window) {
-    const DifferentiatorWindowChoice choice =
-        ChooseDifferentiatorWindow(log, identify.differentiator.degree, {3, 4, 6, 8, 12, 16}, identify.frame);
-    identify.differentiator.half_window_steps = choice.chosen;
-    o.selection.base.differentiator.half_window_steps = choice.chosen;
-    std::printf("differentiator half-window %g median steps (chosen by GCV)\n", choice.chosen);
-  }
-  const IdentData data = PrepareIdentData(log, identify.inputs, identify.differentiator, identify.split,
-                                          identify.frame);
-  AssignFolds(data, o.selection, nullptr);  // bad folds fail here, before any fit and any file
+void RunSelect(const IdentifyCommandOptions& o, const IdentifyOptions& identify, const IdentLog& log) {
   const std::string table = o.table_path.empty() ? o.out_path + ".candidates.csv" : o.table_path;
   const std::string plot = o.plot_path.empty() ? o.out_path + ".candidates.png" : o.plot_path;
-  const SelectionResult r = SelectModel(data, o.selection);
+  const SelectJob job = RunSelectJob(log, identify, o.selection, o.out_path, table);
+  if (identify.choose_half_window) {
+    std::printf("differentiator half-window %g median steps (chosen by GCV)\n", job.half_window);
+  }
+  const SelectionResult& r = job.result;
   WriteModelFile(o.out_path, r.model);
   WriteFileAtomic(table, r.TableCsv());
   const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
-  nlohmann::json report = r.ToJson();
-  report["model"] = o.out_path;
-  report["table"] = table;
-  WriteJsonFileAtomic(report_path, report);
+  WriteJsonFileAtomic(report_path, job.report);
   const bool plotted = GnuplotAvailable();
   if (plotted) PlotCandidates(plot, r);
   std::printf("%s\n", r.BriefReport().c_str());
@@ -213,18 +187,18 @@ void AddIdentifyCommand(CLI::App& app) {
                 "Choose type, MFs, regularisation and method by k-fold cross-validation on time blocks, then "
                 "refit the choice on the whole log (--type, --mfs, --method and the regularisation flags are "
                 "replaced by the candidates)");
-  cmd->add_option("--select-types", o->select_types, "Selection: FLS types")->delimiter(',')->capture_default_str();
-  cmd->add_option("--select-mfs", o->selection.mfs, "Selection: MFs per input")->delimiter(',')->capture_default_str();
-  cmd->add_option("--select-regularisations", o->selection.regularisations,
+  cmd->add_option("--select-types", o->selection.types, "Selection: FLS types")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-mfs", o->selection.selection.mfs, "Selection: MFs per input")->delimiter(',')->capture_default_str();
+  cmd->add_option("--select-regularisations", o->selection.selection.regularisations,
                   "Selection: weights lambda (smoothing = interaction = shape prior = lambda)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--select-methods", o->select_methods, "Selection: equation, output")
+  cmd->add_option("--select-methods", o->selection.methods, "Selection: equation, output")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--folds", o->selection.folds, "Selection: folds (of whole time blocks)")->capture_default_str();
-  cmd->add_option("--seed", o->selection.seed, "Selection: seed of the block shuffle")->capture_default_str();
-  cmd->add_option("--max-fits", o->selection.max_fits,
+  cmd->add_option("--folds", o->selection.selection.folds, "Selection: folds (of whole time blocks)")->capture_default_str();
+  cmd->add_option("--seed", o->selection.selection.seed, "Selection: seed of the block shuffle")->capture_default_str();
+  cmd->add_option("--max-fits", o->selection.selection.max_fits,
                   "Selection: budget in Levenberg-Marquardt fits (stages x folds; 0: no limit)")
       ->capture_default_str();
   cmd->add_option("--table", o->table_path, "Selection: candidate table CSV (default OUT.candidates.csv)");

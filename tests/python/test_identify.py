@@ -84,3 +84,64 @@ def test_ctrl_c_stops_an_identification_and_writes_nothing(tmp_path):
         t3tune.identify(LOG, type="t3", method="output", max_iterations=1000, threads=1, out=tmp_path / "m.json")
     assert not (tmp_path / "m.json").exists() and not (tmp_path / "m.json.report.json").exists()
 
+
+def drop_seconds(value):
+    """The report without its times (the only entries that differ between two runs)."""
+    if isinstance(value, dict):
+        return {k: drop_seconds(v) for k, v in value.items() if k != "seconds" and not k.endswith("_seconds")}
+    if isinstance(value, list):
+        return [drop_seconds(v) for v in value]
+    return value
+
+
+def test_identify_select_writes_the_cli_bytes(cli, tmp_path):
+    cli("identify", "--data", LOG, "--out", "cli.json", "--select", "--select-types", "t1,t2", "--select-mfs", "2",
+        "--select-regularisations", "1e-8,1e-2", "--folds", "3", "--seed", "4", "--max-iterations", "3",
+        "--threads", "1")
+    model, report = t3tune.identify(LOG, select=True, select_types=["t1", "t2"], select_mfs=[2],
+                                    select_regularisations=[1e-8, 1e-2], folds=3, seed=4, max_iterations=3,
+                                    threads=1, out=tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    # The candidate tables, but for their last column (seconds).
+    cli_table, py_table = [[l.rsplit(",", 1)[0] for l in (tmp_path / n).read_text().splitlines()]
+                           for n in ("cli.json.candidates.csv", "py.json.candidates.csv")]
+    assert cli_table[0].startswith("type,") and (tmp_path / "cli.json.candidates.csv").read_text().splitlines()[
+        0].endswith(",seconds")
+    assert py_table == cli_table and len(cli_table) == 1 + 4  # 2 types x 2 regularisations
+    cli_report = json.loads((tmp_path / "cli.json.report.json").read_text())
+    py_report = json.loads((tmp_path / "py.json.report.json").read_text())
+    for r in (cli_report, py_report, report):
+        r.pop("model"), r.pop("table")
+    assert drop_seconds(py_report) == drop_seconds(cli_report) == drop_seconds(report)
+    assert model.to_dict() == t3tune.Model.load(tmp_path / "cli.json").to_dict()
+
+
+def test_identify_bootstrap_writes_the_cli_bytes(cli, tmp_path):
+    (tmp_path / "cli").mkdir()
+    (tmp_path / "py").mkdir()
+    cli("identify", "--data", LOG, "--out", "cli/ens.json", "--type", "t1", "--mfs", "2", "--bootstrap", "2",
+        "--bootstrap-seed", "7", "--max-iterations", "3", "--threads", "1")
+    models, info = t3tune.identify(LOG, type="t1", mfs=[2], bootstrap=2, bootstrap_seed=7, max_iterations=3,
+                                   threads=1, out=tmp_path / "py" / "ens.json")
+    written = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert written == sorted(p.name for p in (tmp_path / "py").iterdir()) and len(written) == 3  # index + 2
+    for name in written:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert len(models) == 2 and info["seed"] == 7 and len(info["drawn_blocks"]) == 2
+    assert all(len(d) == info["num_blocks"] for d in info["drawn_blocks"])
+    with pytest.raises(t3tune.InputError, match="^bootstrap: bootstrap count = 0; must be >= 1$"):
+        t3tune.identify(LOG, bootstrap=0)
+    with pytest.raises(t3tune.InputError, match="^bootstrap and select:"):
+        t3tune.identify(LOG, bootstrap=2, select=True)
+
+
+def test_unicycle_frame_reads_the_log_as_the_cli_does(cli):
+    # The chained-form log has no pose columns: the conversion refuses it, with the command line's message,
+    # whether the log comes as the path or as columns (then named "data").
+    p = cli("identify", "--data", LOG, "--out", "m.json", "--frame", "unicycle", expect=2)
+    with pytest.raises(t3tune.InputError) as e:
+        t3tune.identify(LOG, frame="unicycle")
+    assert str(e.value) == cli_error_line(p)
+    with pytest.raises(t3tune.InputError) as e:
+        t3tune.identify(read_csv_columns(LOG), frame="unicycle")
+    assert str(e.value) == cli_error_line(p).replace(str(LOG), "data")

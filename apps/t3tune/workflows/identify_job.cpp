@@ -32,6 +32,11 @@ IdentifyOptions IdentifyChoices::Resolve() const {
 
 IdentLog IdentifyChoices::ReadLog(const std::string& path) const {
   if (frame != "unicycle") return ReadIdentLog(path);
+  return LogFromTable(ReadCsv(path), path);
+}
+
+IdentLog IdentifyChoices::LogFromTable(const CsvTable& table, const std::string& source) const {
+  if (frame != "unicycle") return IdentLogFromTable(table, source, 0);
   UnicycleLogOptions robot;
   robot.chart = ChartByName(chart);
   if (robot.chart == nullptr) throw InputError("--chart: expected x or heading, got '" + chart + "'");
@@ -41,7 +46,7 @@ IdentLog IdentifyChoices::ReadLog(const std::string& path) const {
     robot.wheel_radius = wheels[0];
     robot.track_width = wheels[1];
   }
-  return ParseIdentLog(FormatCsv(UnicycleLogToChained(ReadCsv(path), path, robot)), path);
+  return ParseIdentLog(FormatCsv(UnicycleLogToChained(table, source, robot)), source);
 }
 
 nlohmann::json IdentifyChoices::Report(const IdentifySummary& summary, const std::string& model_path) const {
@@ -52,6 +57,44 @@ nlohmann::json IdentifyChoices::Report(const IdentifySummary& summary, const std
                        {"loss_scale", identify.loss_scale}, {"threads", identify.num_threads},
                        {"max_iterations", identify.max_iterations}};
   return report;
+}
+
+SelectJob RunSelectJob(const IdentLog& log, const IdentifyOptions& identify, const SelectionChoices& choices,
+                       const std::string& model_path, const std::string& table_path) {
+  SelectionOptions o = choices.selection;
+  o.base = identify;
+  o.num_threads = identify.num_threads;
+  o.types.clear();
+  for (const std::string& t : choices.types) {
+    FlsType type;
+    if (!StringToFlsType(t, &type)) throw InputError("--select-types: expected t1, t2 or t3, got '" + t + "'");
+    o.types.push_back(type);
+  }
+  o.methods.clear();
+  for (const std::string& m : choices.methods) {
+    IdentMethod method;
+    if (!StringToIdentMethod(m, &method)) {
+      throw InputError("--select-methods: expected equation or output, got '" + m + "'");
+    }
+    o.methods.push_back(method);
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("identify --select: " + why);
+  SelectJob job;
+  if (identify.choose_half_window) {
+    const DifferentiatorWindowChoice choice =
+        ChooseDifferentiatorWindow(log, identify.differentiator.degree, {3, 4, 6, 8, 12, 16}, identify.frame);
+    o.base.differentiator.half_window_steps = choice.chosen;
+  }
+  job.half_window = o.base.differentiator.half_window_steps;
+  const IdentData data =
+      PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split, o.base.frame);
+  AssignFolds(data, o, nullptr);  // bad folds fail here, before any fit
+  job.result = SelectModel(data, o);
+  job.report = job.result.ToJson();
+  job.report["model"] = model_path;
+  job.report["table"] = table_path;
+  return job;
 }
 
 }  // namespace t3tune

@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/ident/identify.hpp"
+#include "t3tune/ident/model_selection.hpp"
 
 namespace t3tune {
 
@@ -30,8 +32,28 @@ struct IdentifyChoices {
   IdentifyOptions Resolve() const;
   // The log at `path`, converted to the chained form when the frame is "unicycle".
   IdentLog ReadLog(const std::string& path) const;
+  // The same for a table already read (the Python module's columns); `source` names it in messages.
+  IdentLog LogFromTable(const CsvTable& table, const std::string& source) const;
   // The report JSON: the summary, the model's path and the options.
   nlohmann::json Report(const IdentifySummary& summary, const std::string& model_path) const;
 };
+
+// `identify --select`: the candidate grid as the front ends spell it (types and methods by name).
+struct SelectionChoices {
+  SelectionOptions selection;  // mfs, regularisations, folds, seed, max_fits; base, types, methods are filled in
+  std::vector<std::string> types = {"t1", "t2", "t3"}, methods = {"equation"};
+};
+
+struct SelectJob {
+  SelectionResult result;
+  nlohmann::json report;    // the report JSON (ToJson, with "model" and "table")
+  double half_window = 0.0;  // the differentiator half-window used (chosen by GCV when choose_half_window)
+};
+
+// Cross-validated selection over `identify`'s inputs, differentiator, split, iterations, threads and cancel
+// flag, then the refit of the choice on the whole log. Names, grid and folds are checked (InputError
+// "--select-types: ...", "identify --select: ...") before any fit; nothing is written.
+SelectJob RunSelectJob(const IdentLog& log, const IdentifyOptions& identify, const SelectionChoices& choices,
+                       const std::string& model_path, const std::string& table_path);
 
 }  // namespace t3tune
