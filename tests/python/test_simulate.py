@@ -79,3 +79,21 @@ def test_ctrl_c_stops_a_simulation_and_writes_nothing(tmp_path):
         t3tune.simulate(long_run, out_dir=tmp_path / "run")
     assert time.monotonic() - start < 60
     assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("kind", ["expression", "model"])
+def test_simulate_expression_and_model_plants_equal_cli(cli, tmp_path, kind):
+    if kind == "expression":
+        plant = {"kind": "expression", "F": "sin(z1) + 0.5 * z2^2 - 0.3 * z1 * z2", "d": "0.1 * cos(t)"}
+    else:  # a T1 model of F + d identified from the committed log (plant frame: inputs z1, z2, z3)
+        model, _ = t3tune.identify(DATA_DIR.parent.parent / "datasets" / "case_study_var0.1.csv", max_iterations=3,
+                                   threads=1)
+        model.save(tmp_path / "plant.json")
+        plant = {"kind": "model", "file": str(tmp_path / "plant.json")}
+    config = {"scenario": {"t_final": 1.0, "plant": plant}}
+    (tmp_path / "c.yaml").write_text(json.dumps(config))
+    cli("simulate", "--config", "c.yaml", "--out", "cli")
+    result = t3tune.simulate(config, out_dir=tmp_path / "py")
+    same_files(tmp_path / "cli", tmp_path / "py")
+    assert result["summary"]["status"] == "ok" and result["trajectory"]["t"][-1] == 1.0
+    assert (result["summary"]["model_extrapolation"] is None) == (kind == "expression")
