@@ -33,3 +33,15 @@ add_test(NAME library_guide
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/library_guide -DPROGRAM=my_robot
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_guide_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(library_guide PROPERTIES TIMEOUT 900)
+
+# The evaluator and closed-loop tests once more per evaluator backend (include/t3tune/fuzzy/evaluator_backend.hpp),
+# forced through T3TUNE_EVALUATOR_BACKEND. A backend this CPU cannot run makes the binary print why and exit 77
+# (tests/evaluator_backend_test.cpp): ctest reports a skip. (The cross-backend comparison runs every backend
+# itself, so it runs once, in the main list.)
+set(T3TUNE_BACKEND_TEST_FILTER
+  "EvaluatorBackend*:Membership*:UnitPower*:BatchMath*:FlsEvaluator*:FlsModel*:EvalCommand*:ClosedLoop*:SimulateCommand*:PaperFactorial*:-EvaluatorBackend.SimulateAndTune*")
+foreach(backend portable avx2 avx512)
+  add_test(NAME evaluator_backend_${backend} COMMAND t3tune_tests --gtest_filter=${T3TUNE_BACKEND_TEST_FILTER})
+  set_tests_properties(evaluator_backend_${backend} PROPERTIES
+    ENVIRONMENT T3TUNE_EVALUATOR_BACKEND=${backend} SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()

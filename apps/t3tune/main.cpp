@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
+#include "t3tune/fuzzy/evaluator_backend.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"t3tune: type-3 fuzzy identification, controller tuning and export for chained-form robots"};
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   t3tune::app::AddValidateCommand(app);
   t3tune::app::AddExportCommand(app);
   try {
+    t3tune::ActiveEvaluatorBackend();  // a bad T3TUNE_EVALUATOR_BACKEND is refused before any work
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

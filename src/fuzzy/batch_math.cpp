@@ -1,69 +1,69 @@
 // The public double batches BatchLog / BatchExp / BatchPowSeries (unit_power.hpp): the vectorised kernels of
 // poly_math.hpp compiled for AVX2 + FMA (x86-64-v3) and AVX-512 (x86-64-v4), and avx512_math.hpp's direct
-// power for AVX-512, by GCC function multiversioning, chosen at load time; the C library elsewhere. (The
-// evaluator inlines the same kernels, see fls_evaluator.cpp.)
+// power for AVX-512, the C library for the portable backend; the active evaluator backend picks
+// (evaluator_backend.hpp). (The evaluator inlines the same kernels, see fls_evaluator.cpp.)
 #include <cmath>
 
 #include "avx512_math.hpp"
+#include "evaluator_backend_internal.hpp"
 #include "poly_math.hpp"
 #include "t3tune/fuzzy/unit_power.hpp"
 
 namespace t3tune {
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+using Batch = void (*)(const double* in, int count, double* out);
+using PowBatch = void (*)(const UnitPowSeries& s, const double* d, int count, double* out);
 
-__attribute__((target("default"))) void LogKernel(const double* in, int count, double* out) {
+void StdLog(const double* in, int count, double* out) {
   for (int i = 0; i < count; ++i) out[i] = std::log(in[i]);
 }
-__attribute__((target("arch=x86-64-v3"))) void LogKernel(const double* in, int count, double* out) {
-  poly_math::PolyBatchMath::Log(in, count, out);
-}
-__attribute__((target("arch=x86-64-v4"))) void LogKernel(const double* in, int count, double* out) {
-  poly_math::PolyBatchMath::Log(in, count, out);
-}
-__attribute__((target("default"))) void ExpKernel(const double* in, int count, double* out) {
+void StdExp(const double* in, int count, double* out) {
   for (int i = 0; i < count; ++i) out[i] = std::exp(in[i]);
 }
-__attribute__((target("arch=x86-64-v3"))) void ExpKernel(const double* in, int count, double* out) {
-  poly_math::PolyBatchMath::Exp(in, count, out);
-}
-__attribute__((target("arch=x86-64-v4"))) void ExpKernel(const double* in, int count, double* out) {
-  poly_math::PolyBatchMath::Exp(in, count, out);
-}
-
-__attribute__((target("default"))) void PowKernel(const UnitPowSeries& s, const double* d, int count, double* out) {
+void StdPow(const UnitPowSeries& s, const double* d, int count, double* out) {
   for (int i = 0; i < count; ++i) out[i] = std::pow(d[i], s.p);
 }
-__attribute__((target("arch=x86-64-v4"))) void PowKernel(const UnitPowSeries& s, const double* d, int count,
+
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+
+__attribute__((target("arch=x86-64-v3"))) void LogAvx2(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Log(in, count, out);
+}
+__attribute__((target("arch=x86-64-v4"))) void LogAvx512(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Log(in, count, out);
+}
+__attribute__((target("arch=x86-64-v3"))) void ExpAvx2(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Exp(in, count, out);
+}
+__attribute__((target("arch=x86-64-v4"))) void ExpAvx512(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Exp(in, count, out);
+}
+__attribute__((target("arch=x86-64-v4"))) void PowAvx512(const UnitPowSeries& s, const double* d, int count,
                                                          double* out) {
   poly_math::Avx512BatchMath::Pow(d, count, s, out);
 }
-__attribute__((target("default"))) bool PowKernelIsDirect() { return false; }
-__attribute__((target("arch=x86-64-v4"))) bool PowKernelIsDirect() { return true; }
+
+// Indexed by fuzzy_internal::BackendIndex.
+constexpr Batch kLog[fuzzy_internal::kNumBackends] = {StdLog, LogAvx2, LogAvx512};
+constexpr Batch kExp[fuzzy_internal::kNumBackends] = {StdExp, ExpAvx2, ExpAvx512};
+constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {StdPow, StdPow, PowAvx512};
 
 #else
 
-void PowKernel(const UnitPowSeries& s, const double* d, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::pow(d[i], s.p);
-}
-bool PowKernelIsDirect() { return false; }
-void LogKernel(const double* in, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::log(in[i]);
-}
-void ExpKernel(const double* in, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::exp(in[i]);
-}
+constexpr Batch kLog[fuzzy_internal::kNumBackends] = {StdLog, StdLog, StdLog};
+constexpr Batch kExp[fuzzy_internal::kNumBackends] = {StdExp, StdExp, StdExp};
+constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {StdPow, StdPow, StdPow};
 
 #endif
 
 }  // namespace
 
-void BatchLog(const double* in, int count, double* out) { LogKernel(in, count, out); }
-void BatchExp(const double* in, int count, double* out) { ExpKernel(in, count, out); }
+void BatchLog(const double* in, int count, double* out) { kLog[fuzzy_internal::ActiveBackend()](in, count, out); }
+void BatchExp(const double* in, int count, double* out) { kExp[fuzzy_internal::ActiveBackend()](in, count, out); }
 void BatchPowSeries(const UnitPowSeries& series, const double* d, int count, double* out) {
-  PowKernel(series, d, count, out);
+  kPow[fuzzy_internal::ActiveBackend()](series, d, count, out);
 }
-bool BatchPowSeriesIsDirect() { return PowKernelIsDirect(); }
+bool BatchPowSeriesIsDirect() { return fuzzy_internal::ActiveBackend() == fuzzy_internal::kAvx512Backend; }
 
 }  // namespace t3tune

@@ -1,34 +1,45 @@
 // The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double and compiled
-// three times (GCC function multiversioning, chosen once at load time by the CPU): plain x86-64 with the C
+// three times, one function per backend (include/t3tune/fuzzy/evaluator_backend.hpp): plain x86-64 with the C
 // library's log/exp, AVX2 + FMA with the vectorised kernels of poly_math.hpp, AVX-512 with those and the
 // direct powers of avx512_math.hpp, and there T1 / T2 on two inputs take the dense kernel of
-// avx512_dense_two_input.hpp (same bits as the general one). `flatten` inlines
-// the whole kernel into each version, so every loop in it is compiled for the same vector width (mixing
-// widths between a writer and the next reader made stores fail to forward and cost more than the work).
+// avx512_dense_two_input.hpp (same bits as the general one). Each call goes through the active backend's
+// entry of a table (one relaxed atomic load and an indirect call, as GCC's load-time multiversioning did).
+// `flatten` inlines the whole kernel into each version, so every loop in it is compiled for the same vector
+// width (mixing widths between a writer and the next reader made stores fail to forward and cost more than
+// the work).
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 
 #include "avx512_math.hpp"
 #include "avx512_dense_two_input.hpp"
+#include "evaluator_backend_internal.hpp"
 #include "poly_math.hpp"
 
 namespace t3tune {
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+using Evaluator = double (*)(const FlsLayout&, const FlsParameters<double>&, const double*, FlsWorkspace<double>*,
+                             FlsRegressor<double>*, bool general_only);
+using Compactor = bool (*)(const double*, const double*, const double*, const int*, double*, double*, int*, int*);
 
-__attribute__((target("default"), flatten)) double EvaluateDouble(const FlsLayout& layout,
-                                                                  const FlsParameters<double>& p, const double* x,
-                                                                  FlsWorkspace<double>* ws,
-                                                                  FlsRegressor<double>* regressor, bool) {
+__attribute__((flatten)) double EvaluatePortable(const FlsLayout& layout, const FlsParameters<double>& p,
+                                                 const double* x, FlsWorkspace<double>* ws,
+                                                 FlsRegressor<double>* regressor, bool) {
   return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
 }
-__attribute__((target("arch=x86-64-v3"), flatten)) double EvaluateDouble(const FlsLayout& layout,
-                                                                         const FlsParameters<double>& p,
-                                                                         const double* x, FlsWorkspace<double>* ws,
-                                                                         FlsRegressor<double>* regressor, bool) {
+
+bool NoCompaction(const double*, const double*, const double*, const int*, double*, double*, int*, int*) {
+  return false;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+
+__attribute__((target("arch=x86-64-v3"), flatten)) double EvaluateAvx2(const FlsLayout& layout,
+                                                                       const FlsParameters<double>& p,
+                                                                       const double* x, FlsWorkspace<double>* ws,
+                                                                       FlsRegressor<double>* regressor, bool) {
   return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
 }
-__attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const FlsLayout& layout,
+__attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateAvx512(const FlsLayout& layout,
                                                                          const FlsParameters<double>& p,
                                                                          const double* x, FlsWorkspace<double>* ws,
                                                                          FlsRegressor<double>* regressor,
@@ -41,27 +52,23 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateDouble(const F
   return fls_internal::EvaluateFlsWith<double, poly_math::Avx512BatchMath>(layout, p, x, ws, regressor);
 }
 
-__attribute__((target("default"))) bool CompactTwoInputsOnCpu(const double*, const double*, const double*,
-                                                              const int*, double*, double*, int*, int*) {
-  return false;
-}
-__attribute__((target("arch=x86-64-v4"))) bool CompactTwoInputsOnCpu(const double* x, const double* c,
-                                                                     const double* w, const int* mfs, double* diff,
-                                                                     double* width, int* index, int* count) {
+__attribute__((target("arch=x86-64-v4"))) bool CompactAvx512(const double* x, const double* c, const double* w,
+                                                             const int* mfs, double* diff, double* width,
+                                                             int* index, int* count) {
   poly_math::Avx512BatchMath::CompactTwoInputs(x, c, w, mfs, diff, width, index, count);
   return true;
 }
 
+// Indexed by fuzzy_internal::BackendIndex.
+constexpr Evaluator kEvaluators[fuzzy_internal::kNumBackends] = {EvaluatePortable, EvaluateAvx2, EvaluateAvx512};
+constexpr Compactor kCompactors[fuzzy_internal::kNumBackends] = {NoCompaction, NoCompaction, CompactAvx512};
+
 #else
 
-bool CompactTwoInputsOnCpu(const double*, const double*, const double*, const int*, double*, double*, int*, int*) {
-  return false;
-}
-
-double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
-                      FlsWorkspace<double>* ws, FlsRegressor<double>* regressor, bool) {
-  return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
-}
+// Only the portable variant is compiled; the selection refuses the others.
+constexpr Evaluator kEvaluators[fuzzy_internal::kNumBackends] = {EvaluatePortable, EvaluatePortable,
+                                                                 EvaluatePortable};
+constexpr Compactor kCompactors[fuzzy_internal::kNumBackends] = {NoCompaction, NoCompaction, NoCompaction};
 
 #endif
 
@@ -69,23 +76,22 @@ double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, c
 
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
-  return EvaluateDouble(layout, p, x, ws, regressor, false);
+  return kEvaluators[fuzzy_internal::ActiveBackend()](layout, p, x, ws, regressor, false);
 }
 
 bool fls_internal::UsesDenseTwoInputKernel(const FlsLayout& layout) {
-  // BatchPowSeries' direct route and the dense kernel are both the x86-64-v4 clones: one load-time choice.
-  return BatchPowSeriesIsDirect() && IsDenseTwoInput(layout);
+  return fuzzy_internal::ActiveBackend() == fuzzy_internal::kAvx512Backend && IsDenseTwoInput(layout);
 }
 
 bool fls_internal::CompactTwoInputsForTest(const double* x, const double* c, const double* w, const int* mfs,
                                            double* diff, double* width, int* index, int* count) {
-  return CompactTwoInputsOnCpu(x, c, w, mfs, diff, width, index, count);
+  return kCompactors[fuzzy_internal::ActiveBackend()](x, c, w, mfs, diff, width, index, count);
 }
 
 double fls_internal::EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p,
                                               const double* x, FlsWorkspace<double>* ws,
                                               FlsRegressor<double>* regressor) {
-  return EvaluateDouble(layout, p, x, ws, regressor, true);
+  return kEvaluators[fuzzy_internal::ActiveBackend()](layout, p, x, ws, regressor, true);
 }
 
 FlsFlatParameters::FlsFlatParameters(const FlsModel& model) {
