@@ -1,6 +1,8 @@
 // End to end through the program: generate-log -> identify (model file + report) -> eval reads the model.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -19,6 +21,22 @@ namespace {
 int RunTool(const std::string& args, const std::string& out_path) {
   const int raw = std::system((std::string(T3TUNE_BINARY) + " " + args + " >" + out_path + " 2>&1").c_str());
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// identify accepts its own generator's log however long it is (times past 1e4 s used to collide).
+TEST(IdentCli, IdentifiesAGeneratedLogPastTenThousandSeconds) {
+  const std::string dir = ::testing::TempDir() + "ident_cli_long/";
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "log.csv", stdout_path = dir + "stdout.txt";
+  ASSERT_EQ(RunTool("generate-log --out " + log + " --experiments 6 --gap-seconds 20000 --seed 5", stdout_path), 0)
+      << ReadFileToString(stdout_path);
+  ASSERT_GT(ReadCsv(log).Column("t", log).back(), 1e5);
+  EXPECT_EQ(RunTool("identify --data " + log + " --out " + dir + "model.json --type t1 --inputs z1,z2,z3 --mfs 2,2,2"
+                    " --max-iterations 3",
+                    stdout_path),
+            0)
+      << ReadFileToString(stdout_path);
+  EXPECT_NO_THROW(ReadModelFile(dir + "model.json"));
 }
 
 TEST(IdentCli, GenerateIdentifyEval) {

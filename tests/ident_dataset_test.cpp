@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "t3tune/ident/dataset_generator.hpp"
@@ -55,6 +57,33 @@ TEST(IdentDataset, StructureAndCleanTruth) {
               other.seed = 2;
               return GenerateDataset(other);
             }()));
+}
+
+// Past t = 1e4 s, 7 significant digits resolve only 10 ms while rows are 8-12 ms apart: the time column gets
+// as many digits as the control period needs, so a long log keeps strictly increasing times, each exactly the
+// decimal of a whole number of periods.
+TEST(IdentDataset, TimesStayStrictlyIncreasingPastTenThousandSeconds) {
+  DatasetOptions o;
+  o.num_experiments = 3;
+  o.gap_seconds = 5e4;  // experiments start at 0, 50000.5 and 100001 s
+  const CsvTable table = GenerateDataset(o);
+  const std::vector<double>& t = table.Column("t", "gen.csv");
+  int would_collide = 0;  // rows whose time rounded to 7 digits equals the previous row's
+  auto round7 = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.7g", v);
+    return std::strtod(buf, nullptr);
+  };
+  for (size_t r = 1; r < t.size(); ++r) {
+    ASSERT_GT(t[r], t[r - 1]) << "row " << r;
+    would_collide += round7(t[r]) == round7(t[r - 1]);
+  }
+  EXPECT_GT(t.back(), 1e5);
+  EXPECT_GT(would_collide, 10);  // what the old rounding did to this log
+  for (double v : t) EXPECT_EQ(v, std::round(v * 1000.0) / 1000.0) << v;  // the double nearest k * 1 ms
+  // The reader identify uses accepts it (it refuses times that do not increase strictly).
+  const IdentLog log = ParseIdentLog(FormatCsv(table), "gen.csv");
+  EXPECT_EQ(log.segments.size(), 3u);
 }
 
 TEST(IdentDataset, NoiseVariances) {

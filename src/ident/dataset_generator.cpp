@@ -34,6 +34,16 @@ double Round(double v, int digits) {
   return std::strtod(buf, nullptr);
 }
 
+// Digits for a logged time t: at least `digits`, and enough that the last one's place is at most the control
+// period ts. Rows lie whole periods apart, so rounded times stay strictly increasing at any length (with 7
+// digits past t = 1e4 s, rows 8 ms apart rounded to 10 ms collided). Below that the default's bytes are
+// unchanged.
+int TimeDigits(double t, double ts, int digits) {
+  if (!(t > 0.0)) return digits;
+  const int needed = static_cast<int>(std::floor(std::log10(t)) - std::floor(std::log10(ts))) + 1;
+  return std::min(17, std::max(digits, needed));
+}
+
 }  // namespace
 
 bool DatasetOptions::IsValid(std::string* why) const {
@@ -160,7 +170,8 @@ CsvTable GenerateDataset(const DatasetOptions& o, const RobotDynamics& plant) {
                                   u[0],
                                   u[1],
                                   plant.F(z.data()) + plant.d(t)};
-        for (int c = 0; c < 7; ++c) cols[static_cast<size_t>(c)].push_back(Round(values[c], o.significant_digits));
+        cols[0].push_back(Round(t, TimeDigits(t, ts, o.significant_digits)));
+        for (int c = 1; c < 7; ++c) cols[static_cast<size_t>(c)].push_back(Round(values[c], o.significant_digits));
         next_row += rng.UniformInt(o.min_steps_per_row, o.max_steps_per_row);
       }
       if (j == steps) break;

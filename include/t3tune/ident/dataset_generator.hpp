@@ -43,7 +43,8 @@ struct DatasetOptions {
   double min_frequency = 1.0, max_frequency = 8.0;  // rad/s
   double sine_amplitude = 0.3;                // b: state excursion per sine
   double initial_range = 1.0;                 // z1(0), z2(0), z3(end) ~ U(-r, r)
-  int significant_digits = 7;                 // logged values are rounded to this many digits
+  int significant_digits = 7;                 // logged values are rounded to this many digits; times to at
+                                              // least enough that the last one's place is <= control_period
   std::uint64_t seed = 1;
   bool IsValid(std::string* why) const;
 };
