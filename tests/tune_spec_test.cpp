@@ -7,6 +7,11 @@
 
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
+#include "t3tune/tune/tune_outputs.hpp"
+#include "t3tune/core/csv_table.hpp"
+
+#include <stdexcept>
+#include <vector>
 
 namespace t3tune {
 namespace {
@@ -193,6 +198,52 @@ TEST(TuneSpec, MalformedSpecsGetOneLineErrorsNamingTheKey) {
               "objective.penalties.diverged: must be > 0");
   ExpectError("variables: [eta\nscenarios: {}\n", "YAML syntax error");
   ExpectError("- just\n- a list\n", "expected a mapping");
+}
+
+// A scenario name is a column of history.csv (cost_NAME), which has no quoting: names that would not read back
+// as written are refused at load, with the key. Any other name round-trips through the history's writer and
+// reader, bytes and order kept.
+TEST(TuneSpec, ScenarioNamesMustBeHistoryColumnNames) {
+  auto spec_named = [](const std::string& yaml_name) {
+    return "variables: [eta]\nscenarios:\n  list:\n    - {name: " + yaml_name + "}\n";
+  };
+  ExpectError(spec_named("'left,right'"), "spec.yaml:4: scenarios.list[0].name: scenario name 'left,right' contains ','");
+  ExpectError(spec_named("\"two\\nlines\""), "contains a control character or line break");
+  ExpectError(spec_named("\"cr\\r\""), "contains a control character or line break");
+  ExpectError(spec_named("'say \"hi\"'"), "contains '\"'");
+  ExpectError(spec_named("'trailing '"), "starts or ends with a space");
+
+  const std::vector<std::string> legal = {"turn r=0.5 m; v=1 m/s (left)", " leading space", "#3", "1e3",
+                                          "caf\xc3\xa9", "a'b"};
+  TuneSummary summary;
+  for (const std::string& name : legal) {
+    std::string quoted = "'";
+    for (char c : name) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+    const TuningSpec spec = Parse(spec_named(quoted + "'"));
+    ASSERT_EQ(spec.scenarios.size(), 1u);
+    EXPECT_EQ(spec.scenarios[0].name, name);
+    summary.scenario_names.push_back(name);
+  }
+  summary.variable_names = {"eta"};
+  EvaluationRecord r;
+  r.x = {0.25};
+  for (size_t k = 0; k < legal.size(); ++k) r.scenario_costs.push_back(1.0 / static_cast<double>(k + 3));
+  r.cost = 0.5;
+  summary.history = {r, r};
+  const CsvTable written = TuneHistoryTable(summary);
+  const CsvTable read = ParseCsv(FormatCsv(written), "history.csv");
+  EXPECT_EQ(read.names, written.names);
+  EXPECT_EQ(read.columns, written.columns);
+  for (size_t k = 0; k < legal.size(); ++k) EXPECT_EQ(read.names[read.names.size() - legal.size() + k], "cost_" + legal[k]);
+
+  // The writer's own guard, for names that did not come through a spec.
+  summary.scenario_names[0] = "a,b";
+  EXPECT_THROW(FormatCsv(TuneHistoryTable(summary)), std::invalid_argument);
+  EXPECT_EQ(CsvColumnNameProblem("cost_a,b"), "contains ',' (the CSV cell separator)");
+  EXPECT_EQ(CsvColumnNameProblem("0.5"), "is a number");
+  EXPECT_EQ(CsvColumnNameProblem("#t"), "starts with '#' (a CSV comment)");
+  EXPECT_EQ(CsvColumnNameProblem(""), "is empty");
+  EXPECT_EQ(CsvColumnNameProblem("cost_s0"), "");
 }
 
 TEST(TuneSpec, MissingFilesNameThemselves) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -109,7 +110,29 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
 
 CsvTable ReadCsv(const std::string& path) { return ParseCsv(ReadFileToString(path), path); }
 
+std::string CsvColumnNameProblem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == ',') return "contains ',' (the CSV cell separator)";
+    if (c == '"') return "contains '\"' (a CSV quote)";
+    if (c < 0x20 || c == 0x7f) return "contains a control character or line break";
+  }
+  if (name.front() == ' ' || name.front() == '\t' || name.back() == ' ' || name.back() == '\t') {
+    return "starts or ends with a space";
+  }
+  if (name.front() == '#') return "starts with '#' (a CSV comment)";
+  char* end = nullptr;
+  std::strtod(name.c_str(), &end);
+  if (end != name.c_str() && *end == '\0') return "is a number";
+  return "";
+}
+
 std::string FormatCsv(const CsvTable& table) {
+  for (const std::string& name : table.names) {
+    const std::string problem = CsvColumnNameProblem(name);
+    if (!problem.empty()) throw std::invalid_argument("CSV column name " + QuoteForMessage(name) + " " + problem);
+  }
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';

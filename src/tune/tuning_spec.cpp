@@ -6,6 +6,7 @@
 #include <set>
 
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
 #include "t3tune/tune/scenario_sampling.hpp"
@@ -360,6 +361,9 @@ void ReadScenarios(const SpecNode& n, const YAML::Node& config_scenario, const C
       if (e.Has("name")) {
         name = e.Child("name").String();
         if (name.empty()) e.Child("name").Fail("empty name");
+        // It names a column of history.csv (cost_NAME).
+        const std::string problem = CsvColumnNameProblem("cost_" + name);
+        if (!problem.empty()) e.Child("name").Fail("scenario name " + QuoteForMessage(name) + " " + problem);
         over.remove("name");
       }
       members.emplace_back(e.Where() + ": " + e.key(), Merge(base, over));

@@ -27,6 +27,14 @@ struct CsvTable {
 CsvTable ReadCsv(const std::string& path);
 CsvTable ParseCsv(const std::string& text, const std::string& source);
 
+// Why `name` cannot be a column name that ParseCsv reads back as written, or "" when it can. This format has no
+// quoting, so a name must not contain ',', '"' (other CSV readers would take it as a quote), a line break or
+// another control byte, start or end with a space or tab (trimmed on reading), start with '#' (a comment
+// line when it is the first column) or be a number.
+std::string CsvColumnNameProblem(const std::string& name);
+
+// Throws std::invalid_argument when a column name has a CsvColumnNameProblem (callers check names where the
+// user gives them, before any work).
 std::string FormatCsv(const CsvTable& table);
 void WriteCsvAtomic(const std::string& path, const CsvTable& table);
 
