@@ -89,6 +89,7 @@ TEST_P(ThreadCountTest, RefusesWhatIsNotACountTheMachineCanRun) {
   const std::string over_cap = std::to_string(4 * cores + 1);
   const std::vector<BadCommandLine> cases = {
       {CommandWithThreads(cmd, "100000"), "--threads: 100000 is more than this machine runs usefully"},
+      {CommandWithThreads(cmd, "50000"), "--threads: 50000 is more than this machine runs usefully"},
       {CommandWithThreads(cmd, over_cap), "--threads: " + over_cap + " is more than"},
       {CommandWithThreads(cmd, "-1"), "--threads: '-1' is negative"},
       {CommandWithThreads(cmd, "abc"), "--threads: expected a whole number"},
