@@ -32,7 +32,10 @@ namespace {
 const bool kBackendRunsHere = [] {
   const char* name = std::getenv(kEvaluatorBackendVariable);
   std::string why;
-  if (name != nullptr && *name != '\0' && !EvaluatorBackendSupported(name, &why)) {
+  const std::vector<std::string> known = EvaluatorBackendNames();
+  // Only a known backend is skipped: a misspelt one fails the tests (the first evaluation throws).
+  if (name != nullptr && std::find(known.begin(), known.end(), name) != known.end() &&
+      !EvaluatorBackendSupported(name, &why)) {
     std::printf("skipped: %s\n", why.c_str());
     std::fflush(stdout);
     std::_Exit(77);
@@ -122,7 +125,9 @@ TEST(EvaluatorBackend, EveryBackendAgreesWithThePortableOneToAFewUlp) {
                 differing, y.size(), worst);
     std::fflush(stdout);  // before a later test forks the program
     EXPECT_LE(worst, 1e-14) << b;
-    if (b == "portable") EXPECT_EQ(differing, 0);
+    if (b == "portable") {
+      EXPECT_EQ(differing, 0);
+    }
   }
 }
 
@@ -168,6 +173,30 @@ double LargestDifference(const std::string& a_csv, const std::string& b_csv) {
     }
   }
   return worst;
+}
+
+// The program refuses a bad T3TUNE_EVALUATOR_BACKEND before any work: one line, exit 2, nothing written.
+TEST(EvaluatorBackend, TheProgramRefusesABadEnvironmentValueFirst) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("backend_env_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "logs");
+  const char* before = std::getenv(kEvaluatorBackendVariable);
+  const std::string saved = before != nullptr ? before : "";
+  ::setenv(kEvaluatorBackendVariable, "avx9", 1);
+  const testing::ProgramRun r = testing::RunT3tune(
+      {"simulate", "--config", std::string(T3TUNE_TEST_DATA_DIR) + "/configs/short.yaml", "--out", (dir / "out").string()},
+      (dir / "logs").string());
+  if (before != nullptr) {
+    ::setenv(kEvaluatorBackendVariable, saved.c_str(), 1);
+  } else {
+    ::unsetenv(kEvaluatorBackendVariable);
+  }
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err,
+            "t3tune: error: T3TUNE_EVALUATOR_BACKEND: unknown evaluator backend 'avx9' (expected auto, portable, avx2, "
+            "avx512)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::filesystem::remove_all(dir);
 }
 
 // The backends do not give the portable one's bits (docs/evaluator.md#backends), so this pins the
