@@ -10,6 +10,7 @@
 #include "t3tune/core/cancel.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
+#include "t3tune/fuzzy/evaluator_backend.hpp"
 
 namespace {
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   t3tune::app::AddValidateCommand(app);
   t3tune::app::AddExportCommand(app);
   try {
+    t3tune::ActiveEvaluatorBackend();  // a bad T3TUNE_EVALUATOR_BACKEND is refused before any work
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
