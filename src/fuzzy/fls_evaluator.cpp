@@ -69,6 +69,8 @@ double EvaluateDouble(const FlsLayout& layout, const FlsParameters<double>& p, c
 
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
+  // First-order consequents take the portable path (fls_evaluator.hpp), not the SIMD clones.
+  if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<double, StdBatchMath>(layout, p, x, ws, regressor);
   return EvaluateDouble(layout, p, x, ws, regressor, false);
 }
 
@@ -85,6 +87,7 @@ bool fls_internal::CompactTwoInputsForTest(const double* x, const double* c, con
 double fls_internal::EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p,
                                               const double* x, FlsWorkspace<double>* ws,
                                               FlsRegressor<double>* regressor) {
+  if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<double, StdBatchMath>(layout, p, x, ws, regressor);
   return EvaluateDouble(layout, p, x, ws, regressor, true);
 }
 

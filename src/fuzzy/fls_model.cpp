@@ -96,14 +96,16 @@ bool FlsModel::IsValid(std::string* why) const {
       return Fail(why, std::string("slices: a ") + FlsTypeToString(type) + " model has exactly one slice [1, 1]");
     }
   }
-  const size_t m = static_cast<size_t>(rules);
+  const size_t m = static_cast<size_t>(rules) * static_cast<size_t>(NumConsequentTerms());
+  const std::string what = consequent_order == ConsequentOrder::kConstant
+                               ? " entries (the rule grid), got "
+                               : " entries (the rule grid times " + std::to_string(NumConsequentTerms()) +
+                                     " first-order terms), got ";
   if (upper_rules.size() != m) {
-    return Fail(why, "rules.upper: expected " + std::to_string(m) + " entries (the rule grid), got " +
-                         std::to_string(upper_rules.size()));
+    return Fail(why, "rules.upper: expected " + std::to_string(m) + what + std::to_string(upper_rules.size()));
   }
   if (lower_rules.size() != m) {
-    return Fail(why, "rules.lower: expected " + std::to_string(m) + " entries (the rule grid), got " +
-                         std::to_string(lower_rules.size()));
+    return Fail(why, "rules.lower: expected " + std::to_string(m) + what + std::to_string(lower_rules.size()));
   }
   for (size_t l = 0; l < m; ++l) {
     const std::string idx = "[" + std::to_string(l) + "]";
@@ -119,6 +121,21 @@ bool FlsModel::IsValid(std::string* why) const {
 std::vector<FlsSlice> FlsModel::DefaultSlices(FlsType type) {
   if (type == FlsType::kT3) return {{0.2, 0.4}, {0.5, 0.7}, {0.8, 1.0}};
   return {{1.0, 1.0}};
+}
+
+FlsModel FlsModel::WithFirstOrderConsequents() const {
+  if (consequent_order == ConsequentOrder::kFirstOrder) return *this;
+  FlsModel m = *this;
+  m.consequent_order = ConsequentOrder::kFirstOrder;
+  const size_t terms = static_cast<size_t>(m.NumConsequentTerms());
+  auto widen = [terms](const std::vector<double>& w) {
+    std::vector<double> out(w.size() * terms, 0.0);
+    for (size_t l = 0; l < w.size(); ++l) out[l * terms] = w[l];
+    return out;
+  };
+  m.upper_rules = widen(upper_rules);
+  m.lower_rules = widen(lower_rules);
+  return m;
 }
 
 FlsModel FlsModel::MakeGrid(FlsType type, const std::vector<std::string>& names,

@@ -64,12 +64,13 @@ struct FlsFlatParameters {
   }
 };
 
-// d y / d wbar and d y / d wlow, dense, one entry per rule.
+// d y / d wbar and d y / d wlow, dense, one entry per rule parameter (layout.NumRuleParameters(): one per rule,
+// or for first-order consequents rule l's xi times (1, x_1, .., x_n) of the clamped inputs at l * (n + 1)).
 template <typename T>
 struct FlsRegressor {
   std::vector<T> upper, lower;
-  explicit FlsRegressor(const FlsLayout& layout)
-      : upper(static_cast<size_t>(layout.num_rules)), lower(static_cast<size_t>(layout.num_rules)) {}
+  explicit FlsRegressor(const FlsLayout& layout) : FlsRegressor(layout.NumRuleParameters()) {}
+  explicit FlsRegressor(int entries) : upper(static_cast<size_t>(entries)), lower(static_cast<size_t>(entries)) {}
 };
 
 template <typename T>
@@ -106,6 +107,10 @@ struct ActiveSide {
 template <typename T, int kLevels, typename Math>
 T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
                  FlsRegressor<T>* regressor);
+
+template <typename T, typename Math>
+T EvaluateFirstOrder(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+                     FlsRegressor<T>* regressor);
 
 // Whether a batch policy has CompactTwoInputs(x, c, w, mfs, diff, width, index, count): stage 1 for one
 // footprint side of two inputs with at most kUnitPowerChunk MFs each, in registers (avx512_math.hpp).
@@ -182,6 +187,12 @@ class FlsWorkspace {
     }
     prefix_.assign(static_cast<size_t>((num_inputs_ + 1) * lanes_), T(0.0));
     level_scratch_.assign(static_cast<size_t>(4 * lanes_), T(0.0));
+    if (layout.FirstOrder()) {
+      rule_value_upper_.assign(static_cast<size_t>(layout.num_rules), T(0.0));
+      rule_value_lower_.assign(static_cast<size_t>(layout.num_rules), T(0.0));
+      clamped_.assign(static_cast<size_t>(num_inputs_), T(0.0));
+      rule_regressor_ = FlsRegressor<T>(layout.num_rules);
+    }
   }
 
   std::int64_t zero_denominators = 0;  // evaluations that met a zero denominator (y = 0 there)
@@ -192,6 +203,10 @@ class FlsWorkspace {
   friend S fls_internal::EvaluateKernel(const FlsLayout&, const FlsParameters<S>&, const S*, FlsWorkspace<S>*,
                                         FlsRegressor<S>*);
 
+  template <typename S, typename Math>
+  friend S fls_internal::EvaluateFirstOrder(const FlsLayout&, const FlsParameters<S>&, const S*, FlsWorkspace<S>*,
+                                            FlsRegressor<S>*);
+
   int num_inputs_, num_levels_;
   int lanes_;  // per-slot stride of the level arrays: num_levels_, padded for doubles (see LevelLanes)
   fls_internal::ActiveSide<T> upper_, lower_;
@@ -200,6 +215,10 @@ class FlsWorkspace {
   std::vector<T> keep_;           // [side][chunk slot] 0 where d == 0 (power 0), else 1
   std::vector<T> prefix_;         // [depth][lane], for level counts not fixed at compile time
   std::vector<T> level_scratch_;  // 4 x [lane], likewise
+  // First-order consequents only: each rule's consequent values at the clamped inputs, and the regressor of
+  // those values (one entry per rule) before it is spread over the terms.
+  std::vector<T> rule_value_upper_, rule_value_lower_, clamped_;
+  FlsRegressor<T> rule_regressor_{0};
 };
 
 namespace fls_internal {
@@ -616,6 +635,50 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   return y;
 }
 
+// First-order consequents: the rule values w_l = c0_l + sum_j c_lj x_j at the clamped inputs (every rule: a
+// few multiply-adds each, small beside the memberships), then the constant-consequent kernel on those values.
+// y stays linear in the terms: d y / d c_lj = xi_l x_j. With all slopes 0 the values are the c0 exactly, so
+// y has the bits of the constant model through the same kernel. One path for every scalar and CPU (the
+// general kernel with Math's log/exp).
+template <typename T, typename Math>
+T EvaluateFirstOrder(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, FlsWorkspace<T>* ws,
+                     FlsRegressor<T>* regressor) {
+  const int n = layout.NumInputs(), m = layout.num_rules, terms = layout.consequent_terms;
+  const bool tied = layout.type == FlsType::kT1;
+  T* xc = ws->clamped_.data();
+  for (int i = 0; i < n; ++i) {
+    const int off = layout.mf_offset[static_cast<size_t>(i)];
+    xc[i] = ClampToCentres(x[i], p.centres + off, layout.mfs[static_cast<size_t>(i)]);
+  }
+  auto values = [&](const T* coefficients, T* out) {
+    for (int l = 0; l < m; ++l) {
+      const T* c = coefficients + static_cast<size_t>(l) * terms;
+      T w = c[0];
+      for (int i = 0; i < n; ++i) w += c[1 + i] * xc[i];
+      out[l] = w;
+    }
+  };
+  values(p.upper_rules, ws->rule_value_upper_.data());
+  if (!tied) values(p.lower_rules, ws->rule_value_lower_.data());
+  FlsParameters<T> q = p;
+  q.upper_rules = ws->rule_value_upper_.data();
+  q.lower_rules = tied ? q.upper_rules : ws->rule_value_lower_.data();
+  FlsRegressor<T>* inner = regressor != nullptr ? &ws->rule_regressor_ : nullptr;
+  const T y = EvaluateKernel<T, 0, Math>(layout, q, x, ws, inner);
+  if (regressor != nullptr) {
+    auto spread = [&](const std::vector<T>& xi, std::vector<T>* out) {
+      for (int l = 0; l < m; ++l) {
+        T* o = out->data() + static_cast<size_t>(l) * terms;
+        o[0] = xi[static_cast<size_t>(l)];
+        for (int i = 0; i < n; ++i) o[1 + i] = xi[static_cast<size_t>(l)] * xc[i];
+      }
+    };
+    spread(inner->upper, &regressor->upper);
+    spread(inner->lower, &regressor->lower);
+  }
+  return y;
+}
+
 // Dispatch on the lanes of the level arrays: fixed-size kernels up to 8 distinct levels (T1/T2: 1, one T3
 // slice with al < au: 2, default T3: 6 padded to 8), the general one otherwise.
 template <typename T, typename Math>
@@ -639,6 +702,7 @@ T EvaluateFls(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, Fl
               FlsRegressor<T>* regressor = nullptr) {
   // Jets (and other scalars) use the general-level kernel only: it keeps compile times down and the cost of a
   // Jet evaluation is in its derivative arithmetic, not in loop overhead.
+  if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<T, StdBatchMath>(layout, p, x, ws, regressor);
   return fls_internal::EvaluateKernel<T, 0, StdBatchMath>(layout, p, x, ws, regressor);
 }
 
