@@ -70,6 +70,25 @@ std::vector<Case> Cases() {
   // Narrow supports leave gaps: many inputs meet a zero denominator (y = 0) or an empty lower footprint.
   cases.push_back({"t3_gaps", RandomiseNumbers(FlsModel::MakeGrid(FlsType::kT3, {"x", "y"}, {{-2.0, 2.0}, {-2.0, 2.0}},
                                                                  {4, 4}, 0.4, 0.25), 6)});
+  // First-order (Takagi-Sugeno) consequents of every type, and the other T3 output readings.
+  cases.push_back({"t3_first_order", RandomiseNumbers(FlsModel::MakeGrid(FlsType::kT3, {"a", "b", "c"},
+                                                                         {{-1.0, 1.0}, {-2.0, 2.0}, {0.0, 1.0}},
+                                                                         {3, 3, 3})
+                                                          .WithFirstOrderConsequents(),
+                                                      7)});
+  cases.push_back({"t2_first_order", RandomiseNumbers(FlsModel::MakeGrid(FlsType::kT2, {"x", "y"},
+                                                                         {{-2.0, 2.0}, {0.0, 4.0}}, {4, 3}, 0.4, 0.25)
+                                                          .WithFirstOrderConsequents(),
+                                                      8)});
+  cases.push_back({"t1_first_order", RandomiseNumbers(FlsModel::MakeGrid(FlsType::kT1, {"x"}, {{-2.0, 2.0}}, {5})
+                                                          .WithFirstOrderConsequents(),
+                                                      9)});
+  for (OutputReading reading : {OutputReading::kInverseLevel, OutputReading::kCrossWeighted}) {
+    FlsModel m = FlsModel::MakeGrid(FlsType::kT3, {"e1", "e3"}, {{-2.0, 2.0}, {-2.0, 2.0}}, {4, 4});
+    m.output_reading = reading;
+    cases.push_back({std::string("t3_") + (reading == OutputReading::kInverseLevel ? "inverse" : "cross"),
+                     RandomiseNumbers(m, 10)});
+  }
   return cases;
 }
 
@@ -130,7 +149,7 @@ Parity Compare(const FlsModel& model, const CompiledCCode& compiled, int n, doub
   const FlsFlatParameters flat(model);
   FlsWorkspace<double> ws(layout);
   FlsRegressor<double> reg(layout);
-  const size_t m = static_cast<size_t>(layout.num_rules);
+  const size_t m = static_cast<size_t>(layout.NumRuleParameters());  // first order: terms per rule
   std::vector<double> xu(m), xl(m);
   std::mt19937_64 rng(seed);
   Parity p;

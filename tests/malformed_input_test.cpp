@@ -119,7 +119,7 @@ TEST(MalformedInputTest, ModelFiles) {
     return m.dump(1);
   };
   const std::vector<Malformed> cases = WithJson({
-      {"other version", with([](nlohmann::json& m) { m["format"] = "t3fls/2"; }), "format"},
+      {"other version", with([](nlohmann::json& m) { m["format"] = "t3fls/9"; }), "format"},
       {"format not a string", with([](nlohmann::json& m) { m["format"] = {1, 2}; }), "format"},
       {"no format", with([](nlohmann::json& m) { m.erase("format"); }), "format: missing"},
       {"bad type", with([](nlohmann::json& m) { m["type"] = "t4"; }), "type"},

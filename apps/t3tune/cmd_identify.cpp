@@ -1,8 +1,9 @@
 // t3tune identify --data LOG.csv --out M.json [--type t1|t2|t3] [--inputs z1,z2,z3] [--mfs N[,N...]]
 //                 [--method equation|output] [--derivatives analytic|automatic|numeric] [--threads N]
+//                 [--consequents constant|first-order] [--output-reading own-level|inverse-level|cross-weighted]
 //                 [--report R.json]
 //                 [--select [--select-types t1,t2,t3] [--select-mfs 2,3,4,5] [--select-regularisations ...]
-//                  [--select-methods equation,output] [--folds 5] [--seed 1] [--max-fits N] [--table T.csv]
+//                  [--select-methods equation,output] [--select-consequents constant,first-order] [--folds 5] [--seed 1] [--max-fits N] [--table T.csv]
 //                  [--plot P.png]]
 #include <cmath>
 #include <cstdint>
@@ -36,6 +37,7 @@ struct IdentifyCommandOptions {
   bool select = false;
   SelectionOptions selection;
   std::vector<std::string> select_types = {"t1", "t2", "t3"}, select_methods = {"equation"};
+  std::vector<std::string> select_consequents;  // empty: --consequents alone
   std::string table_path, plot_path;
   // --bootstrap N (-1: off)
   BootstrapOptions bootstrap{-1};
@@ -71,6 +73,15 @@ void RunSelect(IdentifyCommandOptions& o, IdentifyOptions identify, const IdentL
     FlsType type;
     if (!StringToFlsType(t, &type)) throw InputError("--select-types: expected t1, t2 or t3, got '" + t + "'");
     o.selection.types.push_back(type);
+  }
+  o.selection.consequents = {identify.consequents};
+  if (!o.select_consequents.empty()) o.selection.consequents.clear();
+  for (const std::string& c : o.select_consequents) {
+    ConsequentOrder order;
+    if (!StringToConsequentOrder(c, &order)) {
+      throw InputError("--select-consequents: expected one of " + ConsequentOrderNames() + ", got '" + c + "'");
+    }
+    o.selection.consequents.push_back(order);
   }
   o.selection.methods.clear();
   for (const std::string& m : o.select_methods) {
@@ -165,6 +176,12 @@ void AddIdentifyCommand(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--method", o->choices.method, "equation or output (error)")->capture_default_str();
+  cmd->add_option("--consequents", o->choices.consequents,
+                  "Rule consequents: constant, or first-order (linear in the inputs, Takagi-Sugeno)")
+      ->capture_default_str();
+  cmd->add_option("--output-reading", o->choices.output_reading,
+                  "T3 output reading of paper (23): own-level, inverse-level or cross-weighted (docs/evaluator.md)")
+      ->capture_default_str();
   cmd->add_option("--frame", o->choices.frame,
                   "plant: fit F(z) + d; error: fit F(z) - F(zd) + d from a closed-loop log with e1, e2, e3 columns; "
                   "unicycle: a log in robot coordinates (t, x, y, theta, v, omega), converted through --chart")
@@ -218,6 +235,9 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--select-methods", o->select_methods, "Selection: equation, output")
       ->delimiter(',')
       ->capture_default_str();
+  cmd->add_option("--select-consequents", o->select_consequents,
+                  "Selection: consequent orders, constant and/or first-order (default: --consequents)")
+      ->delimiter(',');
   cmd->add_option("--folds", o->selection.folds, "Selection: folds (of whole time blocks)")->capture_default_str();
   cmd->add_option("--seed", o->selection.seed, "Selection: seed of the block shuffle")->capture_default_str();
   cmd->add_option("--max-fits", o->selection.max_fits,

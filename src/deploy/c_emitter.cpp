@@ -101,6 +101,12 @@ std::string FlsHeaderPart(const CEmitter& e, const FlsLayout& layout) {
        "   both or neither NULL, receive the regressor (y == xi_upper . wbar + xi_lower . wlow). */\n";
   s += "#define @P@_FLS_NUM_INPUTS " + std::to_string(layout.NumInputs()) + "\n";
   s += "#define @P@_FLS_NUM_RULES " + std::to_string(layout.num_rules) + "\n";
+  if (layout.FirstOrder()) {
+    s += "/* First-order consequents: wbar and wlow hold @P@_FLS_RULE_TERMS numbers per rule (c0, then one slope per\n"
+         "   input), @P@_FLS_NUM_RULE_PARAMETERS each, and so do xi_upper and xi_lower. */\n";
+    s += "#define @P@_FLS_RULE_TERMS " + std::to_string(layout.consequent_terms) + "\n";
+    s += "#define @P@_FLS_NUM_RULE_PARAMETERS " + std::to_string(layout.NumRuleParameters()) + "\n";
+  }
   s += "@P@_real @P@_fls(const @P@_real* x, const @P@_real* wbar, const @P@_real* wlow, @P@_real* xi_upper,\n"
        "                 @P@_real* xi_lower);\n";
   return e.Expand(s);
@@ -182,7 +188,13 @@ std::string FlsImplementationPart(const CEmitter& e, const FlsModel& model, cons
   }
   s += "static const @P@_fls_plan @P@_fls_upper_plan = " + PlanInitialiser(e, upper_exponents) + ";\n";
   s += "static const @P@_fls_plan @P@_fls_lower_plan = " + PlanInitialiser(e, lower_exponents) + ";\n";
-  return e.Expand(s + kFlsCTemplate);
+  if (!layout.FirstOrder()) return e.Expand(s + kFlsCTemplate);
+  // First order: the constant-consequent evaluation becomes a static function of the rule values, and @P@_fls
+  // computes those values first (as fls_internal::EvaluateFirstOrder does).
+  std::string core = kFlsCTemplate;
+  const std::string definition = "\n@P@_real @P@_fls(const @P@_real* x,";
+  core.replace(core.find(definition), definition.size(), "\nstatic @P@_real @P@_fls_of_rule_values(const @P@_real* x,");
+  return e.Expand(s + core + kFlsFirstOrderCTemplate);
 }
 
 }  // namespace deploy_internal

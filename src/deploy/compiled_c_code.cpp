@@ -14,6 +14,9 @@ constexpr const char* kFlsAdapter = R"C(#include <stddef.h>
 #include "@P@.h"
 
 typedef @P@_real t3tune_adapter_real;
+#ifndef @P@_FLS_NUM_RULE_PARAMETERS /* first-order consequents define it: numbers per consequent array */
+#define @P@_FLS_NUM_RULE_PARAMETERS @P@_FLS_NUM_RULES
+#endif
 int t3tune_adapter_num_inputs(void);
 int t3tune_adapter_num_rules(void);
 double t3tune_adapter_fls(const double* x, const double* wbar, const double* wlow, double* xu, double* xl);
@@ -22,20 +25,20 @@ int t3tune_adapter_num_inputs(void) { return @P@_FLS_NUM_INPUTS; }
 int t3tune_adapter_num_rules(void) { return @P@_FLS_NUM_RULES; }
 
 static t3tune_adapter_real adapter_x[@P@_FLS_NUM_INPUTS];
-static t3tune_adapter_real adapter_wbar[@P@_FLS_NUM_RULES], adapter_wlow[@P@_FLS_NUM_RULES];
-static t3tune_adapter_real adapter_xu[@P@_FLS_NUM_RULES], adapter_xl[@P@_FLS_NUM_RULES];
+static t3tune_adapter_real adapter_wbar[@P@_FLS_NUM_RULE_PARAMETERS], adapter_wlow[@P@_FLS_NUM_RULE_PARAMETERS];
+static t3tune_adapter_real adapter_xu[@P@_FLS_NUM_RULE_PARAMETERS], adapter_xl[@P@_FLS_NUM_RULE_PARAMETERS];
 
 double t3tune_adapter_fls(const double* x, const double* wbar, const double* wlow, double* xu, double* xl) {
   int i;
   double y;
   for (i = 0; i < @P@_FLS_NUM_INPUTS; ++i) adapter_x[i] = (t3tune_adapter_real)x[i];
-  for (i = 0; i < @P@_FLS_NUM_RULES; ++i) {
+  for (i = 0; i < @P@_FLS_NUM_RULE_PARAMETERS; ++i) {
     adapter_wbar[i] = (t3tune_adapter_real)wbar[i];
     adapter_wlow[i] = (t3tune_adapter_real)wlow[i];
   }
   if (xu != NULL && xl != NULL) {
     y = (double)@P@_fls(adapter_x, adapter_wbar, adapter_wlow, adapter_xu, adapter_xl);
-    for (i = 0; i < @P@_FLS_NUM_RULES; ++i) {
+    for (i = 0; i < @P@_FLS_NUM_RULE_PARAMETERS; ++i) {
       xu[i] = (double)adapter_xu[i];
       xl[i] = (double)adapter_xl[i];
     }

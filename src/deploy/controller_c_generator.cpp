@@ -166,6 +166,11 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
 CCode GenerateControllerC(const ControllerConfig& config, const CCodeOptions& options) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument("GenerateControllerC: " + why);
+  if (config.estimator.layout.FirstOrder()) {
+    throw std::invalid_argument(
+        "GenerateControllerC: an estimator with first-order consequents is not supported by the controller's C code "
+        "(export the model alone with GenerateFlsC)");
+  }
   const CEmitter e(options);
   // The numbers Step reads (estimator.flat) in the structure it uses (estimator.layout).
   const FlsModel model = EstimatorModelInUse(config.estimator);

@@ -245,5 +245,48 @@ static @P@_real @P@_fls_fill(@P@_real* xi_upper, @P@_real* xi_lower, @P@_real y)
 }
 )C";
 
+// First-order consequents (appended after kFlsCTemplate, whose @P@_fls is then @P@_fls_of_rule_values):
+// the rule values c0 + sum_i c_i x_i at the clamped inputs in the library's order, the evaluation on them,
+// and the regressor spread over the terms (a slope's entry is its rule's times the clamped input).
+constexpr const char* kFlsFirstOrderCTemplate = R"C(
+@P@_real @P@_fls(const @P@_real* x, const @P@_real* wbar, const @P@_real* wlow, @P@_real* xi_upper,
+                 @P@_real* xi_lower) {
+  @P@_real xc[@P@_FLS_NUM_INPUTS];
+  @P@_real value_upper[@P@_FLS_NUM_RULES], value_lower[@P@_FLS_NUM_RULES];
+  @P@_real rule_xi_upper[@P@_FLS_NUM_RULES], rule_xi_lower[@P@_FLS_NUM_RULES];
+  const int want = xi_upper != NULL && xi_lower != NULL;
+  @P@_real y;
+  int i, l;
+  for (i = 0; i < @P@_FLS_NUM_INPUTS; ++i) {
+    xc[i] = x[i] < @P@_fls_low[i] ? @P@_fls_low[i] : (@P@_fls_high[i] < x[i] ? @P@_fls_high[i] : x[i]);
+  }
+  for (l = 0; l < @P@_FLS_NUM_RULES; ++l) {
+    const @P@_real* cu = &wbar[l * @P@_FLS_RULE_TERMS];
+    const @P@_real* cl = &wlow[l * @P@_FLS_RULE_TERMS];
+    @P@_real su = cu[0], sl = cl[0];
+    for (i = 0; i < @P@_FLS_NUM_INPUTS; ++i) {
+      su += cu[1 + i] * xc[i];
+      sl += cl[1 + i] * xc[i];
+    }
+    value_upper[l] = su;
+    value_lower[l] = sl;
+  }
+  y = @P@_fls_of_rule_values(x, value_upper, value_lower, want ? rule_xi_upper : NULL, want ? rule_xi_lower : NULL);
+  if (want) {
+    for (l = 0; l < @P@_FLS_NUM_RULES; ++l) {
+      @P@_real* ou = &xi_upper[l * @P@_FLS_RULE_TERMS];
+      @P@_real* ol = &xi_lower[l * @P@_FLS_RULE_TERMS];
+      ou[0] = rule_xi_upper[l];
+      ol[0] = rule_xi_lower[l];
+      for (i = 0; i < @P@_FLS_NUM_INPUTS; ++i) {
+        ou[1 + i] = rule_xi_upper[l] * xc[i];
+        ol[1 + i] = rule_xi_lower[l] * xc[i];
+      }
+    }
+  }
+  return y;
+}
+)C";
+
 }  // namespace deploy_internal
 }  // namespace t3tune

@@ -8,7 +8,7 @@ namespace t3tune {
 
 bool FitConsequents(const FlsParameterVector& pv, const double* shape, const double* x, const double* y, int count,
                     const LinearPrior& prior, double* consequents) {
-  const int p = pv.ConsequentSize(), m = pv.NumRules(), n = pv.layout().NumInputs();
+  const int p = pv.ConsequentSize(), m = pv.ConsequentsPerSide(), n = pv.layout().NumInputs();
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);  // column-major; symmetric so either order works
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
   FlsArrays<double> arrays(pv);

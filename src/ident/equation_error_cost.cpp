@@ -32,7 +32,7 @@ bool EquationErrorCost::Evaluate(double const* const* parameters, double* residu
   Scratch& s = *scratch_;
   const FlsLayout& layout = pv_->layout();
   const int n = layout.NumInputs();
-  const int ns = pv_->ShapeSize(), nc = pv_->ConsequentSize(), m = pv_->NumRules();
+  const int ns = pv_->ShapeSize(), nc = pv_->ConsequentSize(), m = pv_->ConsequentsPerSide();
   pv_->Map(parameters[0], parameters[1], &s.arrays);
   const FlsParameters<double> p = s.arrays.View();
   double* jac_shape = jacobians != nullptr ? jacobians[0] : nullptr;

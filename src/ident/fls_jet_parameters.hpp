@@ -40,7 +40,7 @@ class FlsJetParametersN {
       if (!pv_.Tied()) constant_lower_[static_cast<size_t>(j)] = arrays_.lower_widths[static_cast<size_t>(j)].a;
     }
     arrays_.upper_rules = consequents_.data();
-    arrays_.lower_rules = consequents_.data() + (pv_.Tied() ? 0 : pv_.NumRules());
+    arrays_.lower_rules = consequents_.data() + (pv_.Tied() ? 0 : pv_.ConsequentsPerSide());
     touched_mfs_.clear();
     touched_consequents_.clear();
   }

@@ -11,7 +11,8 @@ FlsParameterVector::FlsParameterVector(const FlsModel& structure) : structure_(s
 }
 
 void FlsParameterVector::FromModel(const FlsModel& model, double* shape, double* consequents) const {
-  if (model.type != type() || model.NumMfsTotal() != NumMfs() || model.NumRules() != NumRules()) {
+  if (model.type != type() || model.NumMfsTotal() != NumMfs() || model.NumRules() != NumRules() ||
+      model.NumConsequentTerms() != RuleTerms()) {
     throw std::invalid_argument("FlsParameterVector::FromModel: model structure differs");
   }
   int j = 0;
@@ -27,7 +28,7 @@ void FlsParameterVector::FromModel(const FlsModel& model, double* shape, double*
     }
   }
   std::copy(model.upper_rules.begin(), model.upper_rules.end(), consequents);
-  if (!Tied()) std::copy(model.lower_rules.begin(), model.lower_rules.end(), consequents + NumRules());
+  if (!Tied()) std::copy(model.lower_rules.begin(), model.lower_rules.end(), consequents + ConsequentsPerSide());
 }
 
 FlsModel FlsParameterVector::ToModel(const double* shape, const double* consequents) const {
@@ -44,8 +45,8 @@ FlsModel FlsParameterVector::ToModel(const double* shape, const double* conseque
       in.lower_widths[static_cast<size_t>(k)] = std::max(std::min(p.lower_widths[j], p.upper_widths[j]), 1e-300);
     }
   }
-  m.upper_rules.assign(p.upper_rules, p.upper_rules + NumRules());
-  m.lower_rules.assign(p.lower_rules, p.lower_rules + NumRules());
+  m.upper_rules.assign(p.upper_rules, p.upper_rules + ConsequentsPerSide());
+  m.lower_rules.assign(p.lower_rules, p.lower_rules + ConsequentsPerSide());
   return m;
 }
 

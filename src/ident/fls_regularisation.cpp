@@ -19,8 +19,10 @@ bool FlsRegularisation::IsValid(std::string* why) const {
 
 LinearPrior ConsequentPrior(const FlsParameterVector& pv, const FlsRegularisation& reg, int num_samples) {
   const FlsLayout& layout = pv.layout();
-  const int m = pv.NumRules();
+  const int m = pv.NumRules(), terms = pv.RuleTerms(), per_side = pv.ConsequentsPerSide();
   LinearPrior prior(pv.ConsequentSize());
+  // Rule neighbours are penalised term by term (for first-order consequents each slope like the constant).
+  auto at = [&](int side, int rule, int term) { return side * per_side + rule * terms + term; };
   const double n = static_cast<double>(num_samples);
   const int vectors = pv.Tied() ? 1 : 2;
   if (reg.smoothing > 0.0) {
@@ -31,8 +33,9 @@ LinearPrior ConsequentPrior(const FlsParameterVector& pv, const FlsRegularisatio
           const int stride = layout.rule_stride[static_cast<size_t>(i)];
           const int j = (l / stride) % layout.mfs[static_cast<size_t>(i)];
           if (j == 0 || j + 1 == layout.mfs[static_cast<size_t>(i)]) continue;
-          const int base = v * m;
-          prior.AddRow({{base + l - stride, 1.0}, {base + l, -2.0}, {base + l + stride, 1.0}}, w);
+          for (int t = 0; t < terms; ++t) {
+            prior.AddRow({{at(v, l - stride, t), 1.0}, {at(v, l, t), -2.0}, {at(v, l + stride, t), 1.0}}, w);
+          }
         }
       }
     }
@@ -48,8 +51,11 @@ LinearPrior ConsequentPrior(const FlsParameterVector& pv, const FlsRegularisatio
           for (int b = a + 1; b < ni; ++b) {
             const int sb = layout.rule_stride[static_cast<size_t>(b)];
             if ((l / sb) % layout.mfs[static_cast<size_t>(b)] + 1 == layout.mfs[static_cast<size_t>(b)]) continue;
-            const int base = v * m + l;
-            prior.AddRow({{base, 1.0}, {base + sa, -1.0}, {base + sb, -1.0}, {base + sa + sb, 1.0}}, w);
+            for (int t = 0; t < terms; ++t) {
+              prior.AddRow({{at(v, l, t), 1.0}, {at(v, l + sa, t), -1.0}, {at(v, l + sb, t), -1.0},
+                            {at(v, l + sa + sb, t), 1.0}},
+                           w);
+            }
           }
         }
       }
@@ -57,7 +63,7 @@ LinearPrior ConsequentPrior(const FlsParameterVector& pv, const FlsRegularisatio
   }
   if (!pv.Tied() && reg.tie > 0.0) {
     const double w = std::sqrt(reg.tie * n);
-    for (int l = 0; l < m; ++l) prior.AddRow({{l, 1.0}, {m + l, -1.0}}, w);
+    for (int k = 0; k < per_side; ++k) prior.AddRow({{k, 1.0}, {per_side + k, -1.0}}, w);
   }
   if (reg.ridge > 0.0) {
     const double w = std::sqrt(reg.ridge * n);

@@ -75,7 +75,7 @@ void FlsShapeGradient::SetParameters(const double* shape, const double* conseque
     }
   }
   upper_rules_ = consequents;
-  lower_rules_ = consequents + (tied_ ? 0 : pv_.NumRules());
+  lower_rules_ = consequents + (tied_ ? 0 : pv_.ConsequentsPerSide());
 }
 
 // value = 1 - d^p and slope = dM/dd = -p d^(p - 1) (0 at d == 0, where the definition takes the derivative as 0).

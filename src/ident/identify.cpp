@@ -340,6 +340,8 @@ FlsModel FitStage(const IdentData& d, const IdentifyOptions& o, const FlsModel* 
   FlsModel initial = FlsModel::MakeGrid(o.type, d.input_names, ranges, mfs, o.upper_width_factor,
                                         o.type == FlsType::kT1 ? o.upper_width_factor : o.lower_width_factor);
   if (!o.slices.empty()) initial.slices = o.slices;
+  initial.output_reading = o.output_reading;
+  if (o.consequents == ConsequentOrder::kFirstOrder) initial = initial.WithFirstOrderConsequents();
   FlsParameterVector pv(initial);
   std::vector<double> shape(static_cast<size_t>(pv.ShapeSize())), cons(static_cast<size_t>(pv.ConsequentSize()));
   std::vector<double> spacing;

@@ -27,9 +27,10 @@ std::string Num(double v) {
   return buf;
 }
 
-int NumParameters(FlsType type, int num_inputs, int mfs) {
+int NumParameters(FlsType type, int num_inputs, int mfs, ConsequentOrder consequents) {
   const int nmf = num_inputs * mfs;
-  const int rules = static_cast<int>(std::lround(std::pow(mfs, num_inputs)));
+  const int terms = consequents == ConsequentOrder::kFirstOrder ? num_inputs + 1 : 1;
+  const int rules = static_cast<int>(std::lround(std::pow(mfs, num_inputs))) * terms;
   return type == FlsType::kT1 ? 2 * nmf + rules : 3 * nmf + 2 * rules;
 }
 
@@ -49,14 +50,15 @@ IdentData FoldData(const IdentData& d, const std::vector<int>& fold_of_sample, i
 
 std::string SelectionCandidate::Name() const {
   return std::string(FlsTypeToString(type)) + " " + std::to_string(mfs) + "mf reg=" + Num(regularisation) + " " +
-         IdentMethodToString(method);
+         IdentMethodToString(method) + (consequents == ConsequentOrder::kConstant ? "" : " first-order");
 }
 
 bool SelectionOptions::IsValid(std::string* why) const {
   std::string w;
   if (!base.IsValid(&w)) return Fail(why, w);
-  if (types.empty() || mfs.empty() || regularisations.empty() || methods.empty()) {
-    return Fail(why, "SelectionOptions: types, mfs, regularisations and methods must each list at least one value");
+  if (types.empty() || mfs.empty() || regularisations.empty() || methods.empty() || consequents.empty()) {
+    return Fail(why, "SelectionOptions: types, mfs, regularisations, methods and consequents must each list at least "
+                     "one value");
   }
   for (int m : mfs) {
     if (m < 2) return Fail(why, "SelectionOptions::mfs has " + std::to_string(m) + "; each must be >= 2");
@@ -80,6 +82,7 @@ IdentifyOptions CandidateOptions(const IdentifyOptions& base, const SelectionCan
   o.type = c.type;
   o.mfs = {c.mfs};
   o.method = c.method;
+  o.consequents = c.consequents;
   o.regularisation.smoothing = c.regularisation;
   o.regularisation.interaction = c.regularisation;
   o.regularisation.shape = c.regularisation;
@@ -170,10 +173,12 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
   for (int m : o.mfs) {
     for (double reg : o.regularisations) {
       for (IdentMethod method : o.methods) {
-        Group g;
-        g.top = {richest, m, reg, method};
-        g.parameters = NumParameters(richest, d.NumInputs(), m);
-        groups.push_back(g);
+        for (ConsequentOrder order : o.consequents) {
+          Group g;
+          g.top = {richest, m, reg, method, order};
+          g.parameters = NumParameters(richest, d.NumInputs(), m, order);
+          groups.push_back(g);
+        }
       }
     }
   }
@@ -211,18 +216,20 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
   }
 
   // One row per (type, MFs, regularisation, method), in the order of the options' lists.
-  std::map<std::tuple<int, double, int>, size_t> group_index;
+  std::map<std::tuple<int, double, int, int>, size_t> group_index;
   for (size_t g = 0; g < groups.size(); ++g) {
-    group_index[{groups[g].top.mfs, groups[g].top.regularisation, static_cast<int>(groups[g].top.method)}] = g;
+    const SelectionCandidate& top = groups[g].top;
+    group_index[{top.mfs, top.regularisation, static_cast<int>(top.method), static_cast<int>(top.consequents)}] = g;
   }
   for (FlsType type : o.types) {
     for (int m : o.mfs) {
       for (double reg : o.regularisations) {
         for (IdentMethod method : o.methods) {
+         for (ConsequentOrder order : o.consequents) {
           CandidateResult c;
-          c.candidate = {type, m, reg, method};
-          c.num_parameters = NumParameters(type, d.NumInputs(), m);
-          const size_t g = group_index.at({m, reg, static_cast<int>(method)});
+          c.candidate = {type, m, reg, method, order};
+          c.num_parameters = NumParameters(type, d.NumInputs(), m, order);
+          const size_t g = group_index.at({m, reg, static_cast<int>(method), static_cast<int>(order)});
           c.evaluated = groups[g].run;
           if (c.evaluated) {
             for (size_t i = 0; i < tasks.size(); ++i) {
@@ -239,6 +246,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
             c.std_rmse = std::sqrt(sq / static_cast<double>(c.fold_rmse.size() - 1));
           }
           r.candidates.push_back(c);
+         }
         }
       }
     }
@@ -267,7 +275,10 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
 }
 
 std::string SelectionResult::TableCsv() const {
-  std::string s = "type,mfs,regularisation,method,parameters,evaluated,mean_rmse,std_rmse";
+  bool first_order = false;
+  for (const CandidateResult& c : candidates) first_order = first_order || c.candidate.consequents != ConsequentOrder::kConstant;
+  std::string s = std::string("type,mfs,regularisation,method,") + (first_order ? "consequents," : "") +
+                  "parameters,evaluated,mean_rmse,std_rmse";
   const size_t folds = candidates.empty() ? 0 : std::max_element(candidates.begin(), candidates.end(),
                                                                  [](const CandidateResult& a, const CandidateResult& b) {
                                                                    return a.fold_rmse.size() < b.fold_rmse.size();
@@ -278,6 +289,7 @@ std::string SelectionResult::TableCsv() const {
     const CandidateResult& c = candidates[i];
     s += std::string(FlsTypeToString(c.candidate.type)) + "," + std::to_string(c.candidate.mfs) + "," +
          FormatDouble(c.candidate.regularisation) + "," + IdentMethodToString(c.candidate.method) + "," +
+         (first_order ? std::string(ConsequentOrderToString(c.candidate.consequents)) + "," : std::string()) +
          std::to_string(c.num_parameters) + "," + (c.evaluated ? "1" : "0") + ",";
     s += c.evaluated ? FormatDouble(c.mean_rmse) + "," + FormatDouble(c.std_rmse) : std::string(",");
     for (size_t f = 0; f < folds; ++f) s += "," + (f < c.fold_rmse.size() ? FormatDouble(c.fold_rmse[f]) : "");
@@ -298,6 +310,7 @@ nlohmann::json SelectionResult::ToJson() const {
                           {"mfs", c.candidate.mfs},
                           {"regularisation", c.candidate.regularisation},
                           {"method", IdentMethodToString(c.candidate.method)},
+                          {"consequents", ConsequentOrderToString(c.candidate.consequents)},
                           {"parameters", c.num_parameters},
                           {"evaluated", c.evaluated},
                           {"seconds", c.seconds}};

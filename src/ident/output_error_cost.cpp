@@ -129,8 +129,10 @@ bool OutputErrorCost::Evaluate(double const* const* parameters, double* residual
   internal::ShapeIds(*pv_, mfs, &s.ids);
   for (int rule = 0; rule < pv_->NumRules(); ++rule) {
     if (!s.rule_mask[static_cast<size_t>(rule)]) continue;
-    s.ids.push_back(ns + rule);
-    if (!pv_->Tied()) s.ids.push_back(ns + pv_->LowerRuleIndex(rule));
+    for (int t = 0; t < pv_->RuleTerms(); ++t) {
+      s.ids.push_back(ns + pv_->UpperTermIndex(rule, t));
+      if (!pv_->Tied()) s.ids.push_back(ns + pv_->LowerTermIndex(rule, t));
+    }
   }
   const int state_id = pv_->NumParameters();
   s.ids.push_back(state_id);

@@ -13,8 +13,9 @@ namespace t3tune::internal {
 
 class ShapeJacobianRows {
  public:
+  // First-order consequents always take the Jet path (the chain rule of FlsShapeGradient is for constants).
   ShapeJacobianRows(const FlsParameterVector& pv, ShapeDerivatives method)
-      : pv_(pv), method_(method), analytic_(pv) {}
+      : pv_(pv), method_(pv.layout().FirstOrder() ? ShapeDerivatives::kJet : method), analytic_(pv) {}
 
   // Raw shape and consequent blocks (borrowed until the next call).
   void SetParameters(const double* shape, const double* consequents) {

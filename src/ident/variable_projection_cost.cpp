@@ -72,7 +72,7 @@ bool VariableProjectionCost::Solve(const double* shape) const {
   State& st = *state_;
   if (!st.solved_shape.empty() && std::equal(st.solved_shape.begin(), st.solved_shape.end(), shape)) return st.ok;
   st.solved_shape.assign(shape, shape + pv_->ShapeSize());
-  const int n = pv_->layout().NumInputs(), m = pv_->NumRules(), p = pv_->ConsequentSize();
+  const int n = pv_->layout().NumInputs(), m = pv_->ConsequentsPerSide(), p = pv_->ConsequentSize();
   const bool tied = pv_->Tied();
   std::vector<double> zero(static_cast<size_t>(p), 0.0);
   const int num_chunks = static_cast<int>(st.chunks.size());

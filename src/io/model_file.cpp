@@ -27,15 +27,41 @@ std::vector<double> NumberArray(const json& v, const std::string& source, const 
   return out;
 }
 
+// Format 2 adds the consequent order and the output reading (docs/formats.md#model-file). A model that uses
+// neither (constant consequents, the own-level reading) is written as format 1, so its bytes do not change.
+bool NeedsFormat2(const FlsModel& m) {
+  return m.consequent_order != ConsequentOrder::kConstant || m.output_reading != OutputReading::kOwnLevel;
+}
+
+void ReadFormat2Keys(const json& j, bool format2, const std::string& source, FlsModel* m) {
+  for (const char* key : {"consequents", "output_reading"}) {
+    if (!format2 && j.contains(key)) {
+      throw InputError::AtKey(source, key, std::string("needs \"format\": \"") + kModelFormat2 + "\"");
+    }
+  }
+  if (!format2) return;
+  auto it = j.find("consequents");
+  if (it != j.end() && (!it->is_string() || !StringToConsequentOrder(it->get<std::string>(), &m->consequent_order))) {
+    throw InputError::AtKey(source, "consequents", "expected one of " + ConsequentOrderNames() + ", got " + it->dump());
+  }
+  it = j.find("output_reading");
+  if (it != j.end() && (!it->is_string() || !StringToOutputReading(it->get<std::string>(), &m->output_reading))) {
+    throw InputError::AtKey(source, "output_reading", "expected one of " + OutputReadingNames() + ", got " + it->dump());
+  }
+}
+
 }  // namespace
 
 FlsModel ModelFromJson(const json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source + ": expected a JSON object");
   const json& format = Require(j, "format", source, "");
-  if (!format.is_string() || format.get<std::string>() != kModelFormat) {
-    throw InputError::AtKey(source, "format", std::string("expected \"") + kModelFormat + "\", got " + format.dump());
+  const bool format2 = format.is_string() && format.get<std::string>() == kModelFormat2;
+  if (!format.is_string() || (format.get<std::string>() != kModelFormat && !format2)) {
+    throw InputError::AtKey(source, "format", std::string("expected \"") + kModelFormat + "\" or \"" + kModelFormat2 +
+                                                  "\", got " + format.dump());
   }
   FlsModel m;
+  ReadFormat2Keys(j, format2, source, &m);
   const json& type = Require(j, "type", source, "");
   if (!type.is_string() || !StringToFlsType(type.get<std::string>(), &m.type)) {
     throw InputError::AtKey(source, "type", "expected \"t1\", \"t2\" or \"t3\", got " + type.dump());
@@ -74,8 +100,12 @@ FlsModel ModelFromJson(const json& j, const std::string& source) {
 
 json ModelToJson(const FlsModel& m) {
   json j;
-  j["format"] = kModelFormat;
+  j["format"] = NeedsFormat2(m) ? kModelFormat2 : kModelFormat;
   j["type"] = FlsTypeToString(m.type);
+  if (NeedsFormat2(m)) {
+    j["consequents"] = ConsequentOrderToString(m.consequent_order);
+    j["output_reading"] = OutputReadingToString(m.output_reading);
+  }
   j["inputs"] = json::array();
   for (const FlsInput& in : m.inputs) {
     j["inputs"].push_back(

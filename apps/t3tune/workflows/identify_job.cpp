@@ -23,6 +23,12 @@ IdentifyOptions IdentifyChoices::Resolve() const {
   if (!StringToIdentDerivatives(derivatives, &o.derivatives)) {
     throw InputError("--derivatives: expected analytic, automatic or numeric, got '" + derivatives + "'");
   }
+  if (!StringToConsequentOrder(consequents, &o.consequents)) {
+    throw InputError("--consequents: expected one of " + ConsequentOrderNames() + ", got '" + consequents + "'");
+  }
+  if (!StringToOutputReading(output_reading, &o.output_reading)) {
+    throw InputError("--output-reading: expected one of " + OutputReadingNames() + ", got '" + output_reading + "'");
+  }
   o.inputs = inputs;
   o.mfs = mfs;
   std::string why;
@@ -48,7 +54,7 @@ nlohmann::json IdentifyChoices::Report(const IdentifySummary& summary, const std
   nlohmann::json report = summary.ToJson();
   report["model"] = model_path;
   report["options"] = {{"type", type}, {"method", method}, {"frame", frame}, {"loss", loss},
-                       {"derivatives", derivatives},
+                       {"derivatives", derivatives}, {"consequents", consequents}, {"output_reading", output_reading},
                        {"loss_scale", identify.loss_scale}, {"threads", identify.num_threads},
                        {"max_iterations", identify.max_iterations}};
   return report;

@@ -20,6 +20,7 @@ namespace t3tune {
 struct IdentifyChoices {
   IdentifyOptions identify;  // everything but the fields below, which Resolve() fills in
   std::string type = "t1", method = "equation", frame = "plant", loss = "none", derivatives = "analytic";
+  std::string consequents = "constant", output_reading = "own-level";
   std::vector<std::string> inputs = {"z1", "z2", "z3"};
   std::vector<int> mfs = {3};
   // frame "unicycle": the log is in robot coordinates (t, x, y, theta, v, omega, or wheel speeds wl, wr with

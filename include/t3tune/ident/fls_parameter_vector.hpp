@@ -2,7 +2,9 @@
 // flat arrays. Two Ceres parameter blocks:
 //
 //   shape       = [ c (nmf) | s (nmf) | r (nmf, T2/T3 only) ]   nmf = total number of MFs
-//   consequents = [ wbar (M) | wlow (M, T2/T3 only) ]           M = number of rules
+//   consequents = [ wbar (M t) | wlow (M t, T2/T3 only) ]       M = number of rules, t = terms per rule
+//
+// (t = 1 for constant consequents; t = n + 1 for first-order ones, rule l's c0, c_1 .. c_n at l t.)
 //
 // with wu = exp(s) and wl = wu * sigmoid(r), so every real vector gives a valid model (0 < wl < wu);
 // T1 ties wl = wu and wlow = wbar by having no r and no wlow. Centres are free (the evaluator clamps inputs
@@ -53,14 +55,19 @@ class FlsParameterVector {
   int NumMfs() const { return layout_.NumMfsTotal(); }
   int NumRules() const { return layout_.num_rules; }
   int ShapeSize() const { return (Tied() ? 2 : 3) * NumMfs(); }
-  int ConsequentSize() const { return (Tied() ? 1 : 2) * NumRules(); }
+  int RuleTerms() const { return layout_.consequent_terms; }
+  int ConsequentsPerSide() const { return layout_.NumRuleParameters(); }  // M t
+  int ConsequentSize() const { return (Tied() ? 1 : 2) * ConsequentsPerSide(); }
   int NumParameters() const { return ShapeSize() + ConsequentSize(); }
   // Positions in the shape block of MF `mf`'s centre, log upper width and width-ratio logit.
   int CentreIndex(int mf) const { return mf; }
   int LogWidthIndex(int mf) const { return NumMfs() + mf; }
   int RatioIndex(int mf) const { return 2 * NumMfs() + mf; }  // T2/T3 only
-  // Position of rule l's lower consequent (T1: the upper one, they are tied).
-  int LowerRuleIndex(int rule) const { return Tied() ? rule : NumRules() + rule; }
+  // Position in the consequent block of term t of rule l's upper / lower consequent (T1: tied, the upper one).
+  int UpperTermIndex(int rule, int term) const { return rule * RuleTerms() + term; }
+  int LowerTermIndex(int rule, int term) const {
+    return (Tied() ? 0 : ConsequentsPerSide()) + UpperTermIndex(rule, term);
+  }
 
   void FromModel(const FlsModel& model, double* shape, double* consequents) const;
   FlsModel ToModel(const double* shape, const double* consequents) const;
@@ -75,7 +82,7 @@ class FlsParameterVector {
       if (!Tied()) out->lower_widths[j] = out->upper_widths[j] / (T(1.0) + exp(-shape[RatioIndex(j)]));
     }
     out->upper_rules = consequents;
-    out->lower_rules = consequents + (Tied() ? 0 : NumRules());
+    out->lower_rules = consequents + (Tied() ? 0 : ConsequentsPerSide());
   }
 
  private:

@@ -67,6 +67,9 @@ struct IdentifyOptions {
   std::vector<std::string> inputs = {"z1", "z2", "z3"};  // log column names (t allowed, F_true not)
   std::vector<int> mfs = {3};        // MFs per input: one entry for all inputs, or one per input; each >= 2
   std::vector<FlsSlice> slices;      // empty: the default slices of the type (docs/definitions.md)
+  // Rule consequents: constants, or first order (linear in the inputs; n + 1 numbers per rule and side).
+  ConsequentOrder consequents = ConsequentOrder::kConstant;
+  OutputReading output_reading = OutputReading::kOwnLevel;  // the T3 output reading (docs/evaluator.md)
   IdentMethod method = IdentMethod::kEquationError;
   IdentFrame frame = IdentFrame::kPlant;  // what is fitted (ident_data.hpp); kError needs the equation error
   RobustLoss loss = RobustLoss::kNone;

@@ -43,7 +43,8 @@ struct SelectionCandidate {
   int mfs = 3;  // per input
   double regularisation = 1e-8;
   IdentMethod method = IdentMethod::kEquationError;
-  std::string Name() const;  // e.g. "t2 3mf reg=0.0001 equation"
+  ConsequentOrder consequents = ConsequentOrder::kConstant;
+  std::string Name() const;  // e.g. "t2 3mf reg=0.0001 equation" (" first-order" appended for those)
 };
 
 struct SelectionOptions {
@@ -52,6 +53,9 @@ struct SelectionOptions {
   std::vector<int> mfs = {2, 3, 4, 5};
   std::vector<double> regularisations = {1e-8, 1e-4, 1e-2};
   std::vector<IdentMethod> methods = {IdentMethod::kEquationError};
+  // Consequent orders tried (a grid dimension like the method; the table gets a consequents column when
+  // first-order is among them).
+  std::vector<ConsequentOrder> consequents = {ConsequentOrder::kConstant};
   int folds = 5;            // >= 2
   std::uint64_t seed = 1;   // block shuffle
   long max_fits = 0;        // budget in Levenberg-Marquardt fits; 0: no limit

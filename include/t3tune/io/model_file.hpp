@@ -1,4 +1,4 @@
-// The FLS model file (docs/formats.md#model-file; JSON, "format": "t3fls/1"), read with full validation.
+// The FLS model file (docs/formats.md#model-file; JSON, "format": "t3fls/1" or "t3fls/2"), read with full validation.
 //
 //   FlsModel m = ReadModelFile("model.json");     // throws InputError("model.json: inputs[0].centres: ...")
 //   WriteModelFile("copy.json", m);                // atomic; numbers round-trip exactly
@@ -15,6 +15,9 @@
 namespace t3tune {
 
 constexpr const char* kModelFormat = "t3fls/1";
+// Format 2 adds "consequents" ("constant" | "first-order") and "output_reading"; written only for models that
+// use them, so constant-consequent models keep format 1 and their bytes.
+constexpr const char* kModelFormat2 = "t3fls/2";
 
 // `source` names the file (or the enclosing key, e.g. "P.json: model") in error messages.
 FlsModel ModelFromJson(const nlohmann::json& j, const std::string& source);
