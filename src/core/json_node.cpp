@@ -37,13 +37,18 @@ void JsonNode::CheckKeys(const std::set<std::string>& allowed) const {
   }
 }
 
-void JsonNode::CheckFormat(const std::string& expected) const {
-  if (!value_->is_object()) Fail("expected a JSON object (a file of format " + expected + ")");
-  if (!Has("format")) FailKey("format", "missing (expected \"" + expected + "\")");
-  const JsonNode format = Get("format");
-  if (!format.value().is_string() || format.value().get<std::string>() != expected) {
-    format.Fail("expected \"" + expected + "\", got " + Brief(format.value()));
+std::string JsonNode::CheckFormat(const std::vector<std::string>& accepted) const {
+  std::string expected;
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    expected += (i == 0 ? "" : i + 1 == accepted.size() ? " or " : ", ") + ("\"" + accepted[i] + "\"");
   }
+  if (!value_->is_object()) Fail("expected a JSON object (a file of format " + expected + ")");
+  if (!Has("format")) FailKey("format", "missing (expected " + expected + ")");
+  const JsonNode format = Get("format");
+  for (const std::string& a : accepted) {
+    if (format.value().is_string() && format.value().get<std::string>() == a) return a;
+  }
+  format.Fail("expected " + expected + ", got " + Brief(format.value()));
 }
 
 size_t JsonNode::Size() const {

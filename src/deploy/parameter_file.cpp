@@ -219,7 +219,7 @@ FlsModel EstimatorModelInUse(const EstimatorModel& e) {
 
 ParameterFile ParameterFileFromJson(const json& j, const std::string& source) {
   const JsonNode top(j, "", source);
-  top.CheckFormat(kParameterFileFormat);
+  top.CheckFormat({kParameterFileFormat});
   ParameterFile pf;
   pf.provenance = ProvenanceFromJson(top.Get("provenance"));
   pf.controller = ControllerFromJson(top.Get("controller"), top.Get("model").value(), source);
@@ -276,7 +276,7 @@ std::string StringOr(const json& j, const char* key) {
 
 ParameterFile ParameterFileFromTunedJson(const json& j, const std::string& source) {
   const JsonNode top(j, "", source);
-  top.CheckFormat(kTunedFileFormat);
+  top.CheckFormat({kTunedFileFormat});
   for (const char* key : {"controller", "provenance"}) {
     if (!top.Get(key).value().is_object()) top.Get(key).Fail("expected an object");
   }

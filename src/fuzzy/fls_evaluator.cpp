@@ -76,6 +76,8 @@ constexpr Compactor kCompactors[fuzzy_internal::kNumBackends] = {NoCompaction, N
 
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
+  // First-order consequents take the portable path (fls_evaluator.hpp), not the SIMD backends.
+  if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<double, StdBatchMath>(layout, p, x, ws, regressor);
   return kEvaluators[fuzzy_internal::ActiveBackend()](layout, p, x, ws, regressor, false);
 }
 
@@ -91,6 +93,7 @@ bool fls_internal::CompactTwoInputsForTest(const double* x, const double* c, con
 double fls_internal::EvaluateFlsGeneralKernel(const FlsLayout& layout, const FlsParameters<double>& p,
                                               const double* x, FlsWorkspace<double>* ws,
                                               FlsRegressor<double>* regressor) {
+  if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<double, StdBatchMath>(layout, p, x, ws, regressor);
   return kEvaluators[fuzzy_internal::ActiveBackend()](layout, p, x, ws, regressor, true);
 }
 

@@ -8,10 +8,25 @@ namespace t3tune {
 
 using nlohmann::json;
 
+namespace {
+
+// Format 2 adds the consequent order and the output reading (docs/formats.md#model-file). A model that uses
+// neither (constant consequents, the own-level reading) is written as format 1, so its bytes do not change.
+bool NeedsFormat2(const FlsModel& m) {
+  return m.consequent_order != ConsequentOrder::kConstant || m.output_reading != OutputReading::kOwnLevel;
+}
+
+}  // namespace
+
 FlsModel ModelFromJson(const json& j, const std::string& source) {
   const JsonNode top(j, "", source);
-  top.CheckFormat(kModelFormat);
+  const bool format2 = top.CheckFormat({kModelFormat, kModelFormat2}) == kModelFormat2;
   FlsModel m;
+  for (const char* key : {"consequents", "output_reading"}) {
+    if (!format2 && top.Has(key)) top.FailKey(key, std::string("needs \"format\": \"") + kModelFormat2 + "\"");
+  }
+  if (top.Has("consequents")) m.consequent_order = top.Get("consequents").Enum(&StringToConsequentOrder, ConsequentOrderNames());
+  if (top.Has("output_reading")) m.output_reading = top.Get("output_reading").Enum(&StringToOutputReading, OutputReadingNames());
   m.type = top.Get("type").Enum(&StringToFlsType, FlsTypeNames());
   const JsonNode inputs = top.Get("inputs");
   for (size_t i = 0; i < inputs.Size(); ++i) {
@@ -40,8 +55,12 @@ FlsModel ModelFromJson(const json& j, const std::string& source) {
 
 json ModelToJson(const FlsModel& m) {
   json j;
-  j["format"] = kModelFormat;
+  j["format"] = NeedsFormat2(m) ? kModelFormat2 : kModelFormat;
   j["type"] = FlsTypeToString(m.type);
+  if (NeedsFormat2(m)) {
+    j["consequents"] = ConsequentOrderToString(m.consequent_order);
+    j["output_reading"] = OutputReadingToString(m.output_reading);
+  }
   j["inputs"] = json::array();
   for (const FlsInput& in : m.inputs) {
     j["inputs"].push_back(

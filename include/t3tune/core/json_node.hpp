@@ -39,8 +39,9 @@ class JsonNode {
   JsonNode Get(const std::string& key) const;  // missing -> "key: missing"
   // Every key of the object is one of `allowed`.
   void CheckKeys(const std::set<std::string>& allowed) const;
-  // "format" is the string `expected` (a file of another format or version is refused, naming both).
-  void CheckFormat(const std::string& expected) const;
+  // "format" is one of the `accepted` strings, returned (a file of another format or version is refused,
+  // naming what was expected and what was found).
+  std::string CheckFormat(const std::vector<std::string>& accepted) const;
   // Arrays.
   size_t Size() const;  // refuses a non-array
   JsonNode Element(size_t i) const;
