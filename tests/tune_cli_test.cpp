@@ -108,13 +108,24 @@ TEST(TuneCli, SigintThenResumeEndsWhereAnUninterruptedRunEnds) {
 
   args = common;
   args.insert(args.end(), {"--out", cut, "--threads", "1", "--checkpoint-interval", "0"});
-  const pid_t pid = Spawn(args, cut);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(cut + "/checkpoint.json") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // SIGINT once the first checkpoint is written (while the run writes into CUT.partial). A run that finished
+  // all its work before the signal arrived did not test anything: it is run again (a finished run's summary
+  // says "termination": "budget", an interrupted one's "interrupted").
+  bool interrupted = false;
+  for (int attempt = 0; attempt < 3 && !interrupted; ++attempt) {
+    fs::remove_all(cut + "/summary.json");
+    const pid_t pid = Spawn(args, cut);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(cut + ".partial/checkpoint.json") && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ::kill(pid, SIGINT);
+    const int status = Wait(pid);
+    interrupted = status == 130 && fs::exists(cut + "/summary.json") &&
+                  ReadJsonFile(cut + "/summary.json").at("termination") == "interrupted";
+    if (!interrupted) ASSERT_TRUE(status == 0 || status == 130) << status << ": " << Read(cut + "/stderr.txt");
   }
-  ::kill(pid, SIGINT);
-  ASSERT_EQ(Wait(pid), 130) << "the run ended before the signal; " << Read(cut + "/stderr.txt");
+  ASSERT_TRUE(interrupted) << "three runs ended before the signal; " << Read(cut + "/stderr.txt");
   const nlohmann::json partial = ReadJsonFile(cut + "/summary.json");
   EXPECT_EQ(partial.at("termination"), "interrupted");
   const int done = partial.at("evaluations").get<int>();
@@ -164,8 +175,6 @@ TEST(TuneCli, MalformedSpecIsOneLineAndExitStatusTwo) {
   EXPECT_FALSE(fs::exists(dir + "/out"));  // nothing written
   EXPECT_EQ(RunProgram({"tune", "--spec", kSpecs + "/short.yaml", "--out", dir + "/out", "--algorithm", "nope"}, dir), 2);
   EXPECT_FALSE(fs::exists(dir + "/out"));
-  EXPECT_EQ(RunProgram({"tune", "--spec", kSpecs + "/short.yaml", "--out", dir + "/out", "--resume"}, dir), 2);
-  EXPECT_NE(Read(dir + "/stderr.txt").find("checkpoint.json: no checkpoint to resume from"), std::string::npos);
 }
 
 }  // namespace

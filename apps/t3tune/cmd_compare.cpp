@@ -63,6 +63,7 @@ void RunCompare(const CompareOptions& o) {
   std::fprintf(stderr, "t3tune compare: %zu types identified from %s; %zu gains modes x %zu intensities x %d seeds ...\n",
                t.types.size(), o.log_path.empty() ? "a generated closed-loop log" : o.log_path.c_str(),
                t.gains.size(), t.process_intensities.size() + t.measurement_intensities.size(), t.seeds);
+  OutputDirectory out(o.out_dir, "--out");  // locked before the long work
   const Table2Result r = RunTable2Experiment(log, t);
   std::printf("Table 2 (closed loop, %s preset, T = %g s, each type identified from the same log)\n%s", o.preset.c_str(),
               o.t_final, r.FormatTable().c_str());
@@ -72,10 +73,11 @@ void RunCompare(const CompareOptions& o) {
   j["seeds"] = o.seeds;
   j["log"] = o.log_path.empty() ? nlohmann::json("generated, seed " + std::to_string(o.log_seed)) : nlohmann::json(o.log_path);
   const CsvTable csv = r.ToCsv();
-  WriteCsvAtomic(o.out_dir + "/table2.csv", csv);
-  WriteJsonFileAtomic(o.out_dir + "/table2.json", j);
+  WriteCsvAtomic(out.path() + "/table2.csv", csv);
+  WriteJsonFileAtomic(out.path() + "/table2.json", j);
   std::string written = o.out_dir + "/table2.csv and " + o.out_dir + "/table2.json";
-  if (o.plot && GnuplotAvailable()) written += ", " + PlotTable2({"table2", "table2", csv}, o.out_dir);
+  if (o.plot && GnuplotAvailable()) written += ", " + out.FinalName(PlotTable2({"table2", "table2", csv}, out.path()));
+  out.Commit();
   std::printf("%d rollouts in %.2f s; written %s\n", r.rollouts, r.wall_seconds, written.c_str());
 }
 

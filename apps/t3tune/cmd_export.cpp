@@ -14,15 +14,18 @@ namespace t3tune::app {
 namespace {
 
 void RunExport(const ExportRequest& o) {
-  CheckOutputDirectory(o.out_dir, "--out");
-  const ExportJob job = RunExportJob(o);
+  OutputDirectory out(o.out_dir, "--out");
+  ExportRequest staged = o;
+  staged.out_dir = out.path();
+  const ExportJob job = RunExportJob(staged);
+  out.Commit();
   const ControllerConfig& c = job.parameters.controller;
   std::printf("t3tune export: preset %s, estimator %s with %d inputs and %d rules, Ts = %s s, %s precision\n",
               ControllerPresetToString(c.preset), FlsTypeToString(c.estimator.model.type),
               c.estimator.model.NumInputs(), c.estimator.model.NumRules(), FormatDouble(c.ts).c_str(),
               CPrecisionToString(job.code_options.precision));
-  std::printf("  wrote %s", job.params_out.c_str());
-  for (size_t k = 1; k < job.written.size(); ++k) std::printf(", %s", job.written[k].c_str());
+  std::printf("  wrote %s", out.FinalName(job.params_out).c_str());
+  for (size_t k = 1; k < job.written.size(); ++k) std::printf(", %s", out.FinalName(job.written[k]).c_str());
   std::printf("\n  API: %s_init(&state); every Ts: %s_step(&state, t, z, &ref, u, NULL);\n", o.name.c_str(),
               o.name.c_str());
 }

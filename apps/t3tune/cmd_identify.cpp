@@ -93,15 +93,17 @@ void RunSelect(IdentifyCommandOptions& o, IdentifyOptions identify, const IdentL
   const std::string table = o.table_path.empty() ? o.out_path + ".candidates.csv" : o.table_path;
   const std::string plot = o.plot_path.empty() ? o.out_path + ".candidates.png" : o.plot_path;
   const SelectionResult r = SelectModel(data, o.selection);
-  WriteModelFile(o.out_path, r.model);
-  WriteFileAtomic(table, r.TableCsv());
+  OutputFiles out;  // the model, its table, report and plot appear together or not at all
+  WriteModelFile(out.Stage(o.out_path), r.model);
+  WriteFileAtomic(out.Stage(table), r.TableCsv());
   const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
   nlohmann::json report = r.ToJson();
   report["model"] = o.out_path;
   report["table"] = table;
-  WriteJsonFileAtomic(report_path, report);
+  WriteJsonFileAtomic(out.Stage(report_path), report);
   const bool plotted = GnuplotAvailable();
-  if (plotted) PlotCandidates(plot, r);
+  if (plotted) PlotCandidates(out.Stage(plot), r);
+  out.Commit();
   std::printf("%s\n", r.BriefReport().c_str());
   std::printf("  model: %s\n  candidates: %s\n  plot: %s\n  report: %s\n", o.out_path.c_str(), table.c_str(),
               plotted ? plot.c_str() : "(gnuplot not found: no plot)", report_path.c_str());
@@ -133,9 +135,11 @@ void RunIdentify(IdentifyCommandOptions o) {
   }
   IdentifySummary summary;
   const FlsModel model = Identify(log, options, &summary);
-  WriteModelFile(o.out_path, model);
+  OutputFiles out;  // the model and its report appear together or not at all
+  WriteModelFile(out.Stage(o.out_path), model);
   const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
-  WriteJsonFileAtomic(report_path, o.choices.Report(summary, o.out_path));
+  WriteJsonFileAtomic(out.Stage(report_path), o.choices.Report(summary, o.out_path));
+  out.Commit();
   std::printf("%s\n", o.full ? summary.FullReport().c_str() : summary.BriefReport().c_str());
   std::printf("  model: %s\n  report: %s\n", o.out_path.c_str(), report_path.c_str());
 }

@@ -38,14 +38,20 @@ void RunPlot(const PlotOptions& o) {
   std::vector<std::string> written;
   std::vector<LabelledTable> runs;
   for (size_t k = 0; k < o.trajectories.size(); ++k) runs.push_back(Load(o.trajectories[k], "run" + std::to_string(k + 1)));
-  for (const std::string& p : PlotTrajectories(runs, o.out_dir)) written.push_back(p);
+  const FlsModel model = o.model.empty() ? FlsModel() : ReadModelFile(o.model);
+  const LabelledTable history = o.history.empty() ? LabelledTable() : Load(o.history, "history");
+  const LabelledTable table2 = o.table2.empty() ? LabelledTable() : Load(o.table2, "table2");
+  OutputDirectory out(o.out_dir, "--out");  // every input read: only drawing is left
+  const std::string& dir = out.path();
+  for (const std::string& p : PlotTrajectories(runs, dir)) written.push_back(p);
   if (!o.model.empty()) {
-    PlotModelMembership(ReadModelFile(o.model), o.out_dir + "/membership.png");
-    written.push_back(o.out_dir + "/membership.png");
+    PlotModelMembership(model, dir + "/membership.png");
+    written.push_back(dir + "/membership.png");
   }
-  if (!o.history.empty()) written.push_back(PlotTuningHistory(Load(o.history, "history"), o.out_dir));
-  if (!o.table2.empty()) written.push_back(PlotTable2(Load(o.table2, "table2"), o.out_dir));
-  for (const std::string& p : written) std::printf("%s\n", p.c_str());
+  if (!o.history.empty()) written.push_back(PlotTuningHistory(history, dir));
+  if (!o.table2.empty()) written.push_back(PlotTable2(table2, dir));
+  out.Commit();
+  for (const std::string& p : written) std::printf("%s\n", out.FinalName(p).c_str());
 }
 
 }  // namespace

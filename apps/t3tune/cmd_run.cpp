@@ -17,7 +17,11 @@ void RunMain(const MainJobOptions& o) {
   CheckOutputDirectory(o.out_dir, "--out");
   // The spec is read again by the job's tuning step, after identification: a typo must fail before that.
   if (!o.spec_path.empty()) (void)ReadTuningSpec(o.spec_path, "");
-  const MainJobReport r = RunMainJob(o);
+  OutputDirectory out(o.out_dir, "--out");
+  MainJobOptions staged = o;
+  staged.out_dir = out.path();
+  const MainJobReport r = RunMainJob(staged);
+  out.Commit();
   std::fputs(r.text.c_str(), stdout);
   std::printf("Report: %s/report.txt (%zu files written under %s)\n", o.out_dir.c_str(), r.artefacts.size(),
               o.out_dir.c_str());

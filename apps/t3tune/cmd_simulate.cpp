@@ -31,12 +31,14 @@ void RunSimulate(const SimulateOptions& o) {
   // Without --config, a tuned.json brings the scenario it was tuned on.
   if (!o.params_path.empty()) ApplySimulateParams(o.params_path, &config, o.config_path.empty());
 
+  OutputDirectory out(o.out_dir, "--out");
   Trajectory trajectory;
   const SimulateJob job = RunSimulateJob(config, &trajectory);
   const RolloutResult& r = job.result;
   const RolloutMetrics& m = r.metrics;
-  WriteCsvAtomic(o.out_dir + "/trajectory.csv", TrajectoryToCsv(trajectory));
-  WriteJsonFileAtomic(o.out_dir + "/summary.json", job.summary);
+  WriteCsvAtomic(out.path() + "/trajectory.csv", TrajectoryToCsv(trajectory));
+  WriteJsonFileAtomic(out.path() + "/summary.json", job.summary);
+  out.Commit();
   std::printf("t3tune simulate: preset %s, %s, T = %g s: %s%s%s\n", ControllerPresetToString(config.controller.preset),
               IntegratorToString(config.scenario.integrator), config.scenario.t_final, RolloutStatusToString(r.status),
               r.diverged() ? " - " : "", r.reason.c_str());

@@ -4,11 +4,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
 #include "cli_checks.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
@@ -37,6 +39,23 @@ extern "C" void OnSigint(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
 }
 
+// The checkpoint is written into DIR.partial while the run lasts and lands in DIR with the results. --resume
+// continues from the newest one: a killed run's (DIR.partial), else the last finished or interrupted run's
+// (DIR, copied into DIR.partial first); with neither (killed before its first checkpoint) the run starts over.
+void SelectResumePoint(const OutputDirectory& out, TuneOptions* options) {
+  namespace fs = std::filesystem;
+  const std::string staged = out.path() + "/checkpoint.json", finished = out.final_path() + "/checkpoint.json";
+  options->checkpoint_path = staged;
+  if (!options->resume || fs::exists(staged)) return;
+  if (fs::exists(finished)) {
+    WriteFileAtomic(staged, ReadFileToString(finished));
+    return;
+  }
+  std::fprintf(stderr, "t3tune tune: --resume: no checkpoint in %s: starting the run from the beginning\n",
+               out.final_path().c_str());
+  options->resume = false;
+}
+
 void RunTune(const TuneCliOptions& o) {
   CheckOutputDirectory(o.overrides.out_dir, "--out");
   const std::string spec_path = o.spec_path.empty() ? DefaultTuneSpecPath() : o.spec_path;
@@ -55,6 +74,9 @@ void RunTune(const TuneCliOptions& o) {
     return;
   }
   options.executor = executor.get();
+  OutputDirectory out(o.overrides.out_dir, "--out", /*keep_leftover=*/options.resume);
+  out.KeepOnFailure();
+  SelectResumePoint(out, &options);
   TuneSummary summary;
   g_stop = false;
   auto* previous = std::signal(SIGINT, OnSigint);
@@ -71,8 +93,9 @@ void RunTune(const TuneCliOptions& o) {
     std::fprintf(stderr, "t3tune tune: interrupted before the first evaluation finished; nothing written\n");
     std::exit(kExitInterrupted);
   }
-  const std::string& out_dir = o.overrides.out_dir;
-  WriteTuneOutputs(out_dir, spec, summary);
+  const std::string& out_dir = out.final_path();
+  WriteTuneOutputs(out.path(), spec, summary);
+  out.Commit();
   std::printf("t3tune tune: %s", summary.FullReport().c_str());
   std::printf("  wrote %s/tuned.json, %s/history.csv, %s/summary.json, %s/session.json\n", out_dir.c_str(),
               out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
@@ -101,9 +124,10 @@ void AddTuneCommand(CLI::App& app) {
       "Spec keys: docs/formats.md#tuning-spec-yaml (tuning/robust.yaml of the sources is a robust example).\n"
       "Under MPI, `mpirun -np 4 t3tune tune --out runs/tune --threads 2` runs 4 ranks x 2 threads.\n"
       "Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json (the result: the same bytes for any --threads and\n"
-      "any number of MPI ranks), DIR/session.json (where and how long) and DIR/checkpoint.json. Ctrl-C stops\n"
-      "cleanly (exit status 130) keeping the best so far; --resume then ends exactly where the uninterrupted run\n"
-      "would, with any layout. Algorithms: " + TuneAlgorithmNames() + ".");
+      "any number of MPI ranks), DIR/session.json (where and how long) and DIR/checkpoint.json, all at the end\n"
+      "(until then the run writes into DIR.partial). Ctrl-C stops cleanly (exit status 130) keeping the best so\n"
+      "far; --resume (also after a kill) then ends exactly where the uninterrupted run would, with any layout.\n"
+      "Algorithms: " + TuneAlgorithmNames() + ".");
   cmd->add_option("--config", opts->config_path, "Base simulation config (YAML); overrides the spec's config:");
   cmd->add_option("--spec", opts->spec_path, "Tuning spec (YAML; default tuning/paper.yaml)");
   cmd->add_option("--out", opts->overrides.out_dir, "Output directory")->required();

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
@@ -73,6 +74,7 @@ void RunValidate(const ValidateCliOptions& o) {
     executor->Serve(&problem);
     return;
   }
+  OutputDirectory out(o.out_dir, "--out");  // locked before the rollouts; rank 0 alone writes
   executor->Prepare(&problem);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ScenarioOutcome> outcomes;
@@ -84,12 +86,11 @@ void RunValidate(const ValidateCliOptions& o) {
   executor.reset();  // the other ranks are done
 
   const ValidationResult result = MakeValidationResult(problem, std::move(outcomes), spec.options.divergence_penalty);
-  std::filesystem::create_directories(o.out_dir);
-  WriteCsvAtomic(o.out_dir + "/scenarios.csv", ValidationScenarioTable(result));
+  WriteCsvAtomic(out.path() + "/scenarios.csv", ValidationScenarioTable(result));
   const nlohmann::json summary = ValidationSummaryJson(spec, o.params_path, result, o.worst);
-  WriteJsonFileAtomic(o.out_dir + "/summary.json", summary);
+  WriteJsonFileAtomic(out.path() + "/summary.json", summary);
   const double n = static_cast<double>(result.outcomes.size());
-  WriteJsonFileAtomic(o.out_dir + "/session.json",
+  WriteJsonFileAtomic(out.path() + "/session.json",
                       {{"processes", processes},
                        {"threads_per_process", threads_used},
                        {"rollouts", stats.rollouts},
@@ -98,7 +99,8 @@ void RunValidate(const ValidateCliOptions& o) {
                        {"bytes_sent", stats.bytes_sent},
                        {"bytes_received", stats.bytes_received},
                        {"coordinator_wait_seconds", stats.wait_seconds}});
-  if (!o.no_plot) WriteHistogram(o.out_dir + "/histogram.png", result);
+  if (!o.no_plot) WriteHistogram(out.path() + "/histogram.png", result);
+  out.Commit();
 
   const nlohmann::json& d = summary.at("diverged");
   const nlohmann::json& rmse = summary.at("tracking_rmse");

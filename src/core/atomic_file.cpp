@@ -1,4 +1,5 @@
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/atomic_file_writer.hpp"
 
 #include <unistd.h>
 
@@ -15,7 +16,7 @@
 
 namespace t3tune {
 
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::error_code ec;
@@ -23,21 +24,49 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw InputError(path + ": cannot create directory: " + ec.message());
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw InputError(path + ": cannot write: " + std::strerror(errno));
-  const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": write failed");
+  tmp_ = path + ".tmp." + std::to_string(::getpid());
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) throw InputError(path + ": cannot write: " + std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (file_ == nullptr) return;
+  std::fclose(file_);
+  std::remove(tmp_.c_str());
+}
+
+void AtomicFileWriter::Fail(int err) {
+  std::fclose(file_);
+  file_ = nullptr;
+  std::remove(tmp_.c_str());
+  throw InputError(path_ + ": write failed: " + std::strerror(err));
+}
+
+void AtomicFileWriter::Write(std::string_view bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) Fail(errno);
+}
+
+void AtomicFileWriter::Commit() {
+  // ENOSPC from a full disk often shows only here, at the flush or the fsync.
+  if (std::fflush(file_) != 0 || ::fsync(fileno(file_)) != 0) Fail(errno);
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (closed != 0) {
+    const int err = errno;
+    std::remove(tmp_.c_str());
+    throw InputError(path_ + ": write failed: " + std::strerror(err));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot rename into place: " + why);
+    std::remove(tmp_.c_str());
+    throw InputError(path_ + ": cannot rename into place: " + why);
   }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& contents) {
+  AtomicFileWriter file(path);
+  file.Write(contents);
+  file.Commit();
 }
 
 std::string ReadFileToString(const std::string& path) {

@@ -1,6 +1,9 @@
 #include "t3tune/core/output_location.hpp"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,6 +27,55 @@ int ProbeWritable(const fs::path& dir) {
   close(fd);
   unlink(probe.c_str());
   return 0;
+}
+
+// The directory's inode, locked exclusively without waiting; -1 when another process holds it. Retries when
+// the path was renamed between open and flock, so the lock is on what the path names now.
+int LockDirectory(const std::string& dir, const std::string& what) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) throw InputError(what + ": cannot open (" + std::strerror(errno) + ")");
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd);
+      if (err == EWOULDBLOCK) return -1;
+      throw InputError(what + ": cannot lock (" + std::strerror(err) + ")");
+    }
+    struct stat held {}, named {};
+    if (::fstat(fd, &held) == 0 && ::stat(dir.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
+        held.st_dev == named.st_dev) {
+      return fd;
+    }
+    ::close(fd);
+  }
+  throw InputError(what + ": keeps being renamed while locking it");
+}
+
+// A directory cannot replace a file nor a file a directory: refused (before any rename of the set).
+void CheckReplaceable(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  if (!fs::exists(to, ec)) return;
+  const bool from_dir = fs::is_directory(from, ec), to_dir = fs::is_directory(to, ec);
+  if (from_dir != to_dir) {
+    throw InputError(to.string() + (to_dir ? ": is a directory, so the file cannot be put in its place"
+                                           : ": is a file, so the directory cannot be put in its place"));
+  }
+}
+
+// Renames `from` over `to`; a directory `to` is exchanged with `from` and the old one then removed, so `to`
+// names the old or the new directory at every instant.
+void RenameOver(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  if (fs::is_directory(to, ec) && fs::is_directory(from, ec)) {
+    if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) == 0) {
+      fs::remove_all(from, ec);  // now the old directory
+      return;
+    }
+    fs::remove_all(to, ec);  // no exchange on this file system: the old one goes first
+  }
+  if (std::rename(from.c_str(), to.c_str()) != 0) {
+    throw InputError(to.string() + ": cannot rename into place: " + std::strerror(errno));
+  }
 }
 
 }  // namespace
@@ -60,6 +112,82 @@ void CheckOutputFile(const std::string& path, const std::string& option) {
   }
   fs::path parent = fs::absolute(fs::path(path), ec).parent_path();
   CheckOutputDirectory(parent.string(), option);
+}
+
+OutputDirectory::OutputDirectory(const std::string& dir, const std::string& option, bool keep_leftover)
+    : option_(option) {
+  CheckOutputDirectory(dir, option);
+  fs::path p = fs::path(dir).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "out/" -> "out"
+  dir_ = p.string();
+  staging_ = dir_ + ".partial";
+  const std::string in_use = option + ": " + QuoteForMessage(dir_, 200) + " is in use by another t3tune run";
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  if (ec) throw InputError(option + ": " + QuoteForMessage(dir_, 200) + ": cannot create its parent: " + ec.message());
+  if (fs::is_directory(p, ec)) {
+    const int fd = LockDirectory(dir_, option + ": " + QuoteForMessage(dir_, 200));
+    if (fd < 0) throw InputError(in_use);
+    lock_fds_.push_back(fd);
+  }
+  const bool leftover = fs::exists(staging_, ec);
+  if (leftover && !fs::is_directory(staging_, ec)) {
+    throw InputError(option + ": " + QuoteForMessage(staging_, 200) + " is a file; remove it");
+  }
+  if (!leftover && ::mkdir(staging_.c_str(), 0777) != 0 && errno != EEXIST) {
+    throw InputError(option + ": " + QuoteForMessage(staging_, 200) + ": cannot create (" + std::strerror(errno) + ")");
+  }
+  const int fd = LockDirectory(staging_, option + ": " + QuoteForMessage(staging_, 200));
+  if (fd < 0) throw InputError(in_use);
+  lock_fds_.push_back(fd);
+  if (leftover && !keep_leftover) {  // what a killed run left: not ours to continue
+    for (const fs::directory_entry& e : fs::directory_iterator(staging_, ec)) fs::remove_all(e.path(), ec);
+  }
+}
+
+OutputDirectory::~OutputDirectory() {
+  std::error_code ec;
+  if (!committed_ && !keep_on_failure_) fs::remove_all(staging_, ec);
+  for (int fd : lock_fds_) ::close(fd);
+}
+
+std::string OutputDirectory::FinalName(const std::string& staged_path) const {
+  if (staged_path.compare(0, staging_.size(), staging_) != 0) return staged_path;
+  return dir_ + staged_path.substr(staging_.size());
+}
+
+void OutputDirectory::Commit() {
+  std::error_code ec;
+  if (!fs::exists(dir_, ec)) {
+    RenameOver(staging_, dir_);
+  } else {
+    // Only the entries the run wrote replace their namesakes; then the (empty) staging directory goes.
+    std::vector<fs::path> entries;
+    for (const fs::directory_entry& e : fs::directory_iterator(staging_, ec)) entries.push_back(e.path());
+    for (const fs::path& e : entries) CheckReplaceable(e, fs::path(dir_) / e.filename());
+    for (const fs::path& e : entries) RenameOver(e, fs::path(dir_) / e.filename());
+    fs::remove(staging_, ec);
+  }
+  committed_ = true;
+}
+
+OutputFiles::~OutputFiles() {
+  if (committed_) return;
+  for (const auto& [staged, final_path] : staged_) std::remove(staged.c_str());
+}
+
+std::string OutputFiles::Stage(const std::string& final_path) {
+  staged_.emplace_back(final_path + ".partial", final_path);
+  return staged_.back().first;
+}
+
+void OutputFiles::Commit() {
+  for (const auto& [staged, final_path] : staged_) CheckReplaceable(staged, final_path);
+  for (const auto& [staged, final_path] : staged_) {
+    std::error_code ec;
+    if (fs::exists(staged, ec)) RenameOver(staged, final_path);
+  }
+  committed_ = true;
 }
 
 }  // namespace t3tune

@@ -1,6 +1,8 @@
 #include "workflows/figure.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/quote.hpp"
 
 extern char** environ;
 
@@ -21,12 +24,16 @@ namespace t3tune {
 namespace {
 
 // Runs `gnuplot` with `script` on stdin; returns its exit status (or -1 when it cannot start).
-int RunGnuplot(const std::string& script) {
+// Runs gnuplot on `script`; its messages go to `log_path` when given (else to our stderr).
+int RunGnuplot(const std::string& script, const std::string& log_path = "") {
   int fds[2];
   if (pipe(fds) != 0) return -1;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  if (!log_path.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  }
   posix_spawn_file_actions_addclose(&actions, fds[1]);
   char arg0[] = "gnuplot";
   char* argv[] = {arg0, nullptr};
@@ -50,6 +57,15 @@ int RunGnuplot(const std::string& script) {
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A PNG ends with its IEND chunk (length 0, "IEND", CRC AE 42 60 82): anything shorter was cut off.
+bool IsCompletePng(const std::string& path) {
+  static const std::string kEnd("\x00\x00\x00\x00IEND\xae\x42\x60\x82", 12);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) < kEnd.size()) return false;
+  const std::string bytes = ReadFileToString(path);
+  return bytes.compare(bytes.size() - kEnd.size(), kEnd.size(), kEnd) == 0;
 }
 
 }  // namespace
@@ -205,11 +221,29 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
     s += "\n";
   }
   s += "unset multiplot\nset output\n";
-  const int rc = RunGnuplot(s);
-  if (rc != 0) {
+  const std::string log = tmp + ".log";
+  const int rc = RunGnuplot(s, log);
+  std::string said;
+  {
+    std::error_code ec;
+    if (fs::exists(log, ec)) said = ReadFileToString(log);
+    std::remove(log.c_str());
+  }
+  if (rc != 0 || !IsCompletePng(tmp)) {
     std::remove(tmp.c_str());
-    throw InputError(path + ": gnuplot failed (exit " + std::to_string(rc) +
-                     "); is gnuplot installed? (.ci/setup installs gnuplot-nox)");
+    // A full disk shows as a short PNG (gnuplot may still exit 0): name the reason, not gnuplot.
+    struct statvfs vfs {};
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (::statvfs(dir.c_str(), &vfs) == 0 && vfs.f_bavail == 0) {
+      throw InputError(path + ": write failed: " + std::strerror(ENOSPC));
+    }
+    const std::string first_line = said.substr(0, said.find('\n'));
+    if (rc != 0 && said.empty()) {
+      throw InputError(path + ": gnuplot failed (exit " + std::to_string(rc) +
+                       "); is gnuplot installed? (.ci/setup installs gnuplot-nox)");
+    }
+    throw InputError(path + ": gnuplot did not write the figure" +
+                     (first_line.empty() ? std::string() : ": " + QuoteForMessage(first_line, 200)));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

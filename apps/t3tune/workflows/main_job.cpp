@@ -242,9 +242,10 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
                                      o.out_dir + "/plots"));
     figs.push_back(PlotTable2({"table2", "table2", table2.ToCsv()}, o.out_dir + "/plots"));
     report.artefacts.insert(report.artefacts.end(), figs.begin(), figs.end());
-    text += "\nPlots: " + o.out_dir + "/plots/ (errors, inputs, sliding, estimate, membership, tuning_history, table2)\n";
+    // Paths in the report are relative to its directory: it is written before the directory gets its name.
+    text += "\nPlots: plots/ (errors, inputs, sliding, estimate, membership, tuning_history, table2)\n";
   }
-  text += Line("Export: %s and %s/export/t3tune_controller.{h,c}", params_path.c_str(), o.out_dir.c_str());
+  text += Line("Export: export/t3tune_controller_params.json and export/t3tune_controller.{h,c}");
   text += Line("Done in %.1f s.", Seconds(start));
   WriteFileAtomic(o.out_dir + "/report.txt", text);
   report.artefacts.push_back(o.out_dir + "/report.txt");
