@@ -4,10 +4,21 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
 #include "t3tune/core/csv_table.hpp"
+#include "t3tune/io/sim_config.hpp"
+#include "t3tune/sim/trajectory.hpp"
+#include "workflows/simulate_job.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "tune_cli_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -64,6 +75,78 @@ TEST(SimulateCommand, BadInputIsOneLineAndExit2) {
   EXPECT_EQ(RunT3tune("simulate --preset best --out " + dir, &err), 2);
   std::ifstream probe(dir + "/summary.json");
   EXPECT_FALSE(probe.good());  // nothing written on error
+}
+
+// A scenario that stays bounded for any horizon (no plant nonlinearity, a straight line to track); the case
+// study's reference grows like e^t and ends as diverged within a minute.
+const char* kBoundedScenario = "scenario:\n  plant: {kind: expression, F: \"0\"}\n  reference: {kind: line}\n";
+
+// simulate streams trajectory.csv: at T = 1000 s (10^6 steps of 1 ms, about 600 MB of CSV) the program's peak
+// resident memory stays under 50 MB; the in-memory trajectory alone would be about 400 MB.
+TEST(SimulateCommand, ThousandSecondsStreamUnderFiftyMegabytes) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "long");
+  WriteFileAtomic(dir + "/long.yaml", std::string(kBoundedScenario) + "  t_final: 1000\n");
+  const pid_t pid = test::Spawn({"simulate", "--config", dir + "/long.yaml", "--out", dir + "/out"}, dir);
+  int status = 0;
+  struct rusage usage {};
+  ASSERT_EQ(::wait4(pid, &status, 0, &usage), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileToString(dir + "/stderr.txt");
+  const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  EXPECT_LT(peak_mb, 50.0);
+  EXPECT_EQ(ReadJsonFile(dir + "/out/summary.json").at("diverged"), false);
+  // Every grid point 0, 1 ms, ..., 1000 s is a row (counted without loading the file).
+  std::ifstream in(dir + "/out/trajectory.csv");
+  std::string line, last;
+  size_t lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    last.swap(line);
+  }
+  EXPECT_EQ(lines, 1000002u);  // the header and 1 000 001 rows
+  EXPECT_EQ(last.rfind("1000,", 0), 0u) << last.substr(0, 40);
+  std::filesystem::remove_all(dir);
+}
+
+// The streamed file has the bytes of the in-memory form (FormatCsv(TrajectoryToCsv(...))), sigma3's
+// derivative of the sigma2 series included.
+TEST(SimulateCommand, StreamedTrajectoryEqualsTheInMemoryOne) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "same_bytes");
+  ASSERT_EQ(test::RunProgram({"simulate", "--config", kConfigs + "/short.yaml", "--out", dir + "/out"}, dir), 0)
+      << ReadFileToString(dir + "/stderr.txt");
+  const SimConfig config = ReadSimConfig(kConfigs + "/short.yaml");
+  Trajectory trajectory;
+  RunSimulateJob(config, &trajectory);
+  EXPECT_EQ(ReadFileToString(dir + "/out/trajectory.csv"), FormatCsv(TrajectoryToCsv(trajectory)));
+}
+
+// A horizon of 2 000 000 s (2e8 steps) is no allocation failure: the run streams with flat memory (it is
+// stopped after a few seconds, and leaves nothing under the final name).
+TEST(SimulateCommand, HugeHorizonStreamsWithFlatMemory) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "huge");
+  WriteFileAtomic(dir + "/huge.yaml", std::string(kBoundedScenario) + "  t_final: 2000000\n");
+  const pid_t pid = test::Spawn({"simulate", "--config", dir + "/huge.yaml", "--out", dir + "/out"}, dir);
+  // Running until the streamed file has passed 5 MB (about 8 000 rows), then its peak memory is read.
+  const std::string partial = dir + "/out.partial";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  std::uintmax_t written = 0;
+  while (written < 5u * 1000 * 1000 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(partial, ec)) written = std::max(written, e.file_size(ec));
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "simulate ended: " << ReadFileToString(dir + "/stderr.txt");
+  }
+  const std::string proc = ReadFileToString("/proc/" + std::to_string(pid) + "/status");
+  ::kill(pid, SIGKILL);
+  test::Wait(pid);
+  ASSERT_GE(written, 5u * 1000 * 1000) << "the trajectory did not grow";
+  const size_t at = proc.find("VmHWM:");
+  ASSERT_NE(at, std::string::npos);
+  const double peak_mb = std::stod(proc.substr(at + 6)) / 1024.0;  // kB
+  EXPECT_LT(peak_mb, 50.0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir + ".partial");
 }
 
 }  // namespace

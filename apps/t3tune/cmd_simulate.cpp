@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "t3tune/core/atomic_file_writer.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -32,11 +33,16 @@ void RunSimulate(const SimulateOptions& o) {
   if (!o.params_path.empty()) ApplySimulateParams(o.params_path, &config, o.config_path.empty());
 
   OutputDirectory out(o.out_dir, "--out");
+  // trajectory.csv is written row by row as the simulation runs: memory does not grow with the horizon.
+  AtomicFileWriter file(out.path() + "/trajectory.csv");
+  TrajectoryCsvWriter csv([&file](const std::string& line) { file.Write(line); });
   Trajectory trajectory;
+  trajectory.sink = [&csv](const TrajectoryRow& row) { csv.Add(row); };
   const SimulateJob job = RunSimulateJob(config, &trajectory);
   const RolloutResult& r = job.result;
   const RolloutMetrics& m = r.metrics;
-  WriteCsvAtomic(out.path() + "/trajectory.csv", TrajectoryToCsv(trajectory));
+  csv.Finish();
+  file.Commit();
   WriteJsonFileAtomic(out.path() + "/summary.json", job.summary);
   out.Commit();
   std::printf("t3tune simulate: preset %s, %s, T = %g s: %s%s%s\n", ControllerPresetToString(config.controller.preset),

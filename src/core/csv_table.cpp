@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_row.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
 
@@ -109,17 +110,28 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
 
 CsvTable ReadCsv(const std::string& path) { return ParseCsv(ReadFileToString(path), path); }
 
-std::string FormatCsv(const CsvTable& table) {
+std::string FormatCsvRow(const std::vector<std::string>& names) {
   std::string out;
-  for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
-  out += '\n';
+  for (size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + names[c];
+  return out + '\n';
+}
+
+std::string FormatCsvRow(const std::vector<double>& values) {
+  std::string out;
+  for (size_t c = 0; c < values.size(); ++c) {
+    if (c) out += ',';
+    out += FormatDouble(values[c]);
+  }
+  return out + '\n';
+}
+
+std::string FormatCsv(const CsvTable& table) {
+  std::string out = FormatCsvRow(table.names);
   const size_t rows = table.NumRows();
+  std::vector<double> row(table.columns.size());
   for (size_t r = 0; r < rows; ++r) {
-    for (size_t c = 0; c < table.columns.size(); ++c) {
-      if (c) out += ',';
-      out += FormatDouble(table.columns[c][r]);
-    }
-    out += '\n';
+    for (size_t c = 0; c < table.columns.size(); ++c) row[c] = table.columns[c][r];
+    out += FormatCsvRow(row);
   }
   return out;
 }

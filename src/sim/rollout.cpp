@@ -106,7 +106,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
   RolloutResult result;
   if (trajectory != nullptr) {
     trajectory->Clear();
-    trajectory->rows.reserve(static_cast<size_t>(scenario.NumSteps()) + 1);
+    if (!trajectory->sink) trajectory->rows.reserve(static_cast<size_t>(scenario.NumSteps()) + 1);
   }
   const int size = dynamics.Size();
   if (scenario.integrator == Integrator::kCvode && (ws->cvode == nullptr || ws->cvode->size() != size)) {
@@ -177,7 +177,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
       row.pose = chart.ChainedToPose(z);
       row.pose_d = chart.ChainedToPose(in.ref.zd);
       chart.ChainedToUnicycle(z, out.u, &row.v, &row.omega);
-      trajectory->rows.push_back(row);
+      trajectory->Add(row);
     }
     if (k == n) break;
     acc.AddInput(out.u, out.saturated);

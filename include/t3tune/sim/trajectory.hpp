@@ -10,6 +10,8 @@
 // plots only.
 #pragma once
 
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "t3tune/control/controller.hpp"
@@ -29,9 +31,34 @@ struct TrajectoryRow {
 
 struct Trajectory {
   std::vector<TrajectoryRow> rows;
+  // When set, the simulation hands each row to `sink` as it is computed and `rows` stays empty, so memory does
+  // not grow with the horizon (simulate streams trajectory.csv this way).
+  std::function<void(const TrajectoryRow&)> sink;
   void Clear() { rows.clear(); }
+  void Add(const TrajectoryRow& row) {
+    if (sink) {
+      sink(row);
+    } else {
+      rows.push_back(row);
+    }
+  }
 };
 
 CsvTable TrajectoryToCsv(const Trajectory& trajectory);
+
+// The same CSV text as FormatCsv(TrajectoryToCsv(...)), produced row by row: the header at construction, each
+// row (one behind, for the sigma2 derivative) through `write`, the last at Finish(). Memory is constant.
+class TrajectoryCsvWriter {
+ public:
+  explicit TrajectoryCsvWriter(std::function<void(const std::string&)> write);
+  void Add(const TrajectoryRow& row);
+  void Finish();
+
+ private:
+  void Emit(const TrajectoryRow& before, const TrajectoryRow& row, const TrajectoryRow& after);
+  std::function<void(const std::string&)> write_;
+  TrajectoryRow prev_, cur_;
+  size_t count_ = 0;
+};
 
 }  // namespace t3tune
