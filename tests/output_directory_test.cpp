@@ -198,7 +198,7 @@ std::vector<WritingCommand> WritingCommands() {
                                          specs + "/validation_gains.json", "--threads", "1", "--out", out};
        }, "histogram.png", true, false},
       {"compare", [](const std::string& out) {
-         return std::vector<std::string>{"compare", "--seeds", "1", "--horizon", "1", "--process-intensities", "0",
+         return std::vector<std::string>{"compare", "--seeds", "1", "--horizon", "3", "--process-intensities", "0",
                                          "--measurement-intensities", "0", "--threads", "1", "--out", out};
        }, "table2.json", true, false},
       {"plot", [=](const std::string& out) {
@@ -247,7 +247,9 @@ TEST_P(EveryWritingCommand, AFailureAtTheLastStepLeavesTheOldDirectoryUntouched)
   EXPECT_NE(err.find(dir + "/" + c.a_file + ": is a directory"), std::string::npos) << err;
   EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
   EXPECT_EQ(Snapshot(dir), before);
-  if (!c.keeps_partial) EXPECT_FALSE(fs::exists(dir + ".partial"));
+  if (!c.keeps_partial) {
+    EXPECT_FALSE(fs::exists(dir + ".partial"));
+  }
   EXPECT_FALSE(fs::exists(dir + "/m.json.partial"));
 }
 
@@ -300,7 +302,9 @@ TEST_P(EveryWritingCommand, AFullDiskNamesTheReasonAndLeavesNoIncompleteSet) {
   } else {
     EXPECT_TRUE(Snapshot(dir).empty()) << "an incomplete set under the final names";
   }
-  if (!c.keeps_partial) EXPECT_FALSE(fs::exists(dir + ".partial"));
+  if (!c.keeps_partial) {
+    EXPECT_FALSE(fs::exists(dir + ".partial"));
+  }
 }
 
 }  // namespace

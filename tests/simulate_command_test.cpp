@@ -123,7 +123,9 @@ TEST(SimulateCommand, StreamedTrajectoryEqualsTheInMemoryOne) {
 // stopped after a few seconds, and leaves nothing under the final name).
 TEST(SimulateCommand, HugeHorizonStreamsWithFlatMemory) {
   const std::string dir = test::FreshDir("t3tune_simulate_command_test", "huge");
-  WriteFileAtomic(dir + "/huge.yaml", std::string(kBoundedScenario) + "  t_final: 2000000\n");
+  // A circle: the line reference tabulates its path over the whole horizon before the first step.
+  WriteFileAtomic(dir + "/huge.yaml",
+                  "scenario:\n  plant: {kind: expression, F: \"0\"}\n  reference: {kind: circle}\n  t_final: 2000000\n");
   const pid_t pid = test::Spawn({"simulate", "--config", dir + "/huge.yaml", "--out", dir + "/out"}, dir);
   // Running until the streamed file has passed 5 MB (about 8 000 rows), then its peak memory is read.
   const std::string partial = dir + "/out.partial";
@@ -146,7 +148,6 @@ TEST(SimulateCommand, HugeHorizonStreamsWithFlatMemory) {
   EXPECT_LT(peak_mb, 50.0);
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
   std::filesystem::remove_all(dir);
-  std::filesystem::remove_all(dir + ".partial");
 }
 
 }  // namespace

@@ -123,7 +123,9 @@ TEST(TuneCli, SigintThenResumeEndsWhereAnUninterruptedRunEnds) {
     const int status = Wait(pid);
     interrupted = status == 130 && fs::exists(cut + "/summary.json") &&
                   ReadJsonFile(cut + "/summary.json").at("termination") == "interrupted";
-    if (!interrupted) ASSERT_TRUE(status == 0 || status == 130) << status << ": " << Read(cut + "/stderr.txt");
+    if (!interrupted) {
+      ASSERT_TRUE(status == 0 || status == 130) << status << ": " << Read(cut + "/stderr.txt");
+    }
   }
   ASSERT_TRUE(interrupted) << "three runs ended before the signal; " << Read(cut + "/stderr.txt");
   const nlohmann::json partial = ReadJsonFile(cut + "/summary.json");

@@ -231,10 +231,13 @@ void WritePngFigure(const std::string& path, const std::vector<FigurePanel>& pan
   }
   if (rc != 0 || !IsCompletePng(tmp)) {
     std::remove(tmp.c_str());
-    // A full disk shows as a short PNG (gnuplot may still exit 0): name the reason, not gnuplot.
+    // A full disk shows as a short PNG and no message (gnuplot may even exit 0): with less room left than a
+    // figure takes (1 MiB is above any of ours), name that reason rather than gnuplot.
     struct statvfs vfs {};
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    if (::statvfs(dir.c_str(), &vfs) == 0 && vfs.f_bavail == 0) {
+    constexpr unsigned long long kFigureBytes = 1ull << 20;
+    if (said.empty() && ::statvfs(dir.c_str(), &vfs) == 0 &&
+        static_cast<unsigned long long>(vfs.f_bavail) * vfs.f_frsize < kFigureBytes) {
       throw InputError(path + ": write failed: " + std::strerror(ENOSPC));
     }
     const std::string first_line = said.substr(0, said.find('\n'));
