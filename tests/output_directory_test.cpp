@@ -212,6 +212,13 @@ std::vector<WritingCommand> WritingCommands() {
   };
 }
 
+// The error line: the last line of stderr (compare prints a progress line first).
+std::string LastLine(const std::string& err) {
+  const size_t end = err.empty() ? 0 : err.size() - 1;
+  const size_t start = err.rfind('\n', end == 0 ? 0 : end - 1);
+  return start == std::string::npos || end == 0 ? err : err.substr(start + 1);
+}
+
 class EveryWritingCommand : public ::testing::TestWithParam<size_t> {
  protected:
   WritingCommand command() const { return WritingCommands()[GetParam()]; }
@@ -243,9 +250,8 @@ TEST_P(EveryWritingCommand, AFailureAtTheLastStepLeavesTheOldDirectoryUntouched)
   WriteFileAtomic(dir + "/old.txt", "an earlier run's");
   const std::map<std::string, std::string> before = Snapshot(dir);
   EXPECT_EQ(test::RunProgram(c.args(dir), logs), 2);
-  const std::string err = ReadFileToString(logs + "/stderr.txt");
-  EXPECT_NE(err.find(dir + "/" + c.a_file + ": is a directory"), std::string::npos) << err;
-  EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
+  const std::string err = LastLine(ReadFileToString(logs + "/stderr.txt"));
+  EXPECT_EQ(err.rfind("t3tune: error: " + dir + "/" + c.a_file + ": is a directory", 0), 0u) << err;
   EXPECT_EQ(Snapshot(dir), before);
   if (!c.keeps_partial) {
     EXPECT_FALSE(fs::exists(dir + ".partial"));
@@ -294,9 +300,9 @@ TEST_P(EveryWritingCommand, AFullDiskNamesTheReasonAndLeavesNoIncompleteSet) {
   const std::string dir = mount_point + "/out";
   if (!c.writes_directory) fs::create_directories(dir);
   EXPECT_EQ(test::RunProgram(c.args(dir), logs), 2);
-  const std::string err = ReadFileToString(logs + "/stderr.txt");
-  EXPECT_NE(err.find(": write failed: No space left on device"), std::string::npos) << err;
-  EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
+  const std::string err = LastLine(ReadFileToString(logs + "/stderr.txt"));
+  EXPECT_EQ(err.rfind("t3tune: error: " + dir, 0), 0u) << err;
+  EXPECT_NE(err.find(": write failed: No space left on device\n"), std::string::npos) << err;
   if (c.writes_directory) {
     EXPECT_FALSE(fs::exists(dir)) << "an incomplete set under the final name";
   } else {

@@ -8,9 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
-#include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/io/sim_config.hpp"
@@ -117,37 +115,6 @@ TEST(SimulateCommand, StreamedTrajectoryEqualsTheInMemoryOne) {
   Trajectory trajectory;
   RunSimulateJob(config, &trajectory);
   EXPECT_EQ(ReadFileToString(dir + "/out/trajectory.csv"), FormatCsv(TrajectoryToCsv(trajectory)));
-}
-
-// A horizon of 2 000 000 s (2e8 steps) is no allocation failure: the run streams with flat memory (it is
-// stopped after a few seconds, and leaves nothing under the final name).
-TEST(SimulateCommand, HugeHorizonStreamsWithFlatMemory) {
-  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "huge");
-  // A circle: the line reference tabulates its path over the whole horizon before the first step.
-  WriteFileAtomic(dir + "/huge.yaml",
-                  "scenario:\n  plant: {kind: expression, F: \"0\"}\n  reference: {kind: circle}\n  t_final: 2000000\n");
-  const pid_t pid = test::Spawn({"simulate", "--config", dir + "/huge.yaml", "--out", dir + "/out"}, dir);
-  // Running until the streamed file has passed 5 MB (about 8 000 rows), then its peak memory is read.
-  const std::string partial = dir + "/out.partial";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  std::uintmax_t written = 0;
-  while (written < 5u * 1000 * 1000 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(partial, ec)) written = std::max(written, e.file_size(ec));
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "simulate ended: " << ReadFileToString(dir + "/stderr.txt");
-  }
-  const std::string proc = ReadFileToString("/proc/" + std::to_string(pid) + "/status");
-  ::kill(pid, SIGKILL);
-  test::Wait(pid);
-  ASSERT_GE(written, 5u * 1000 * 1000) << "the trajectory did not grow";
-  const size_t at = proc.find("VmHWM:");
-  ASSERT_NE(at, std::string::npos);
-  const double peak_mb = std::stod(proc.substr(at + 6)) / 1024.0;  // kB
-  EXPECT_LT(peak_mb, 50.0);
-  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

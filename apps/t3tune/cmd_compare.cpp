@@ -60,10 +60,10 @@ void RunCompare(const CompareOptions& o) {
   const IdentLog log = o.log_path.empty()
                            ? ParseIdentLog(FormatCsv(ClosedLoopIdentLog(o.log_seed)), "closed-loop log (generated)")
                            : ReadIdentLog(o.log_path);
+  OutputDirectory out(o.out_dir, "--out");  // locked before the long work
   std::fprintf(stderr, "t3tune compare: %zu types identified from %s; %zu gains modes x %zu intensities x %d seeds ...\n",
                t.types.size(), o.log_path.empty() ? "a generated closed-loop log" : o.log_path.c_str(),
                t.gains.size(), t.process_intensities.size() + t.measurement_intensities.size(), t.seeds);
-  OutputDirectory out(o.out_dir, "--out");  // locked before the long work
   const Table2Result r = RunTable2Experiment(log, t);
   std::printf("Table 2 (closed loop, %s preset, T = %g s, each type identified from the same log)\n%s", o.preset.c_str(),
               o.t_final, r.FormatTable().c_str());
