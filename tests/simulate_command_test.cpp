@@ -79,8 +79,8 @@ TEST(SimulateCommand, BadInputIsOneLineAndExit2) {
 // study's reference grows like e^t and ends as diverged within a minute.
 const char* kBoundedScenario = "scenario:\n  plant: {kind: expression, F: \"0\"}\n  reference: {kind: line}\n";
 
-// simulate streams trajectory.csv: at T = 1000 s (10^6 steps of 1 ms, about 600 MB of CSV) the program's peak
-// resident memory stays under 50 MB; the in-memory trajectory alone would be about 400 MB.
+// simulate streams trajectory.csv: at T = 1000 s (10^6 steps of 1 ms, about 240 MB of CSV) the program's peak
+// resident memory stays under 50 MB; the in-memory trajectory and its CSV text took hundreds of MB.
 TEST(SimulateCommand, ThousandSecondsStreamUnderFiftyMegabytes) {
   const std::string dir = test::FreshDir("t3tune_simulate_command_test", "long");
   WriteFileAtomic(dir + "/long.yaml", std::string(kBoundedScenario) + "  t_final: 1000\n");
