@@ -144,7 +144,7 @@ void AddTuneCommand(CLI::App& app) {
   cmd->add_option("--checkpoint-interval", opts->overrides.checkpoint_interval,
                   "Seconds between checkpoints, 0 = every evaluation")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--resume", opts->overrides.resume, "Continue from DIR/checkpoint.json");
+  cmd->add_flag("--resume", opts->overrides.resume, "Continue from the checkpoint in DIR.partial or DIR (none: start over)");
   cmd->add_flag("--quiet", opts->quiet, "No progress line on stderr");
   cmd->callback([opts] { RunTune(*opts); });
 }
