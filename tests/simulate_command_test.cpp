@@ -4,10 +4,19 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>  // getpid: CTest runs tests as parallel processes, each needs its own file
 
+#include <filesystem>
+
 #include "t3tune/core/csv_table.hpp"
+#include "t3tune/io/sim_config.hpp"
+#include "t3tune/sim/trajectory.hpp"
+#include "workflows/simulate_job.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "tune_cli_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -64,6 +73,48 @@ TEST(SimulateCommand, BadInputIsOneLineAndExit2) {
   EXPECT_EQ(RunT3tune("simulate --preset best --out " + dir, &err), 2);
   std::ifstream probe(dir + "/summary.json");
   EXPECT_FALSE(probe.good());  // nothing written on error
+}
+
+// A scenario that stays bounded for any horizon (no plant nonlinearity, a straight line to track); the case
+// study's reference grows like e^t and ends as diverged within a minute.
+const char* kBoundedScenario = "scenario:\n  plant: {kind: expression, F: \"0\"}\n  reference: {kind: line}\n";
+
+// simulate streams trajectory.csv: at T = 1000 s (10^6 steps of 1 ms, about 240 MB of CSV) the program's peak
+// resident memory stays under 50 MB; the in-memory trajectory and its CSV text took hundreds of MB.
+TEST(SimulateCommand, ThousandSecondsStreamUnderFiftyMegabytes) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "long");
+  WriteFileAtomic(dir + "/long.yaml", std::string(kBoundedScenario) + "  t_final: 1000\n");
+  const pid_t pid = test::Spawn({"simulate", "--config", dir + "/long.yaml", "--out", dir + "/out"}, dir);
+  int status = 0;
+  struct rusage usage {};
+  ASSERT_EQ(::wait4(pid, &status, 0, &usage), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileToString(dir + "/stderr.txt");
+  const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  EXPECT_LT(peak_mb, 50.0);
+  EXPECT_EQ(ReadJsonFile(dir + "/out/summary.json").at("diverged"), false);
+  // Every grid point 0, 1 ms, ..., 1000 s is a row (counted without loading the file).
+  std::ifstream in(dir + "/out/trajectory.csv");
+  std::string line, last;
+  size_t lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    last.swap(line);
+  }
+  EXPECT_EQ(lines, 1000002u);  // the header and 1 000 001 rows
+  EXPECT_EQ(last.rfind("1000,", 0), 0u) << last.substr(0, 40);
+  std::filesystem::remove_all(dir);
+}
+
+// The streamed file has the bytes of the in-memory form (FormatCsv(TrajectoryToCsv(...))), sigma3's
+// derivative of the sigma2 series included.
+TEST(SimulateCommand, StreamedTrajectoryEqualsTheInMemoryOne) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "same_bytes");
+  ASSERT_EQ(test::RunProgram({"simulate", "--config", kConfigs + "/short.yaml", "--out", dir + "/out"}, dir), 0)
+      << ReadFileToString(dir + "/stderr.txt");
+  const SimConfig config = ReadSimConfig(kConfigs + "/short.yaml");
+  Trajectory trajectory;
+  RunSimulateJob(config, &trajectory);
+  EXPECT_EQ(ReadFileToString(dir + "/out/trajectory.csv"), FormatCsv(TrajectoryToCsv(trajectory)));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_row.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/quote.hpp"
 
@@ -128,21 +129,32 @@ std::string CsvColumnNameProblem(const std::string& name) {
   return "";
 }
 
+std::string FormatCsvRow(const std::vector<std::string>& names) {
+  std::string out;
+  for (size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + names[c];
+  return out + '\n';
+}
+
+std::string FormatCsvRow(const std::vector<double>& values) {
+  std::string out;
+  for (size_t c = 0; c < values.size(); ++c) {
+    if (c) out += ',';
+    out += FormatDouble(values[c]);
+  }
+  return out + '\n';
+}
+
 std::string FormatCsv(const CsvTable& table) {
   for (const std::string& name : table.names) {
     const std::string problem = CsvColumnNameProblem(name);
     if (!problem.empty()) throw std::invalid_argument("CSV column name " + QuoteForMessage(name) + " " + problem);
   }
-  std::string out;
-  for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
-  out += '\n';
+  std::string out = FormatCsvRow(table.names);
   const size_t rows = table.NumRows();
+  std::vector<double> row(table.columns.size());
   for (size_t r = 0; r < rows; ++r) {
-    for (size_t c = 0; c < table.columns.size(); ++c) {
-      if (c) out += ',';
-      out += FormatDouble(table.columns[c][r]);
-    }
-    out += '\n';
+    for (size_t c = 0; c < table.columns.size(); ++c) row[c] = table.columns[c][r];
+    out += FormatCsvRow(row);
   }
   return out;
 }
