@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "t3tune/deploy/parameter_file.hpp"
@@ -41,6 +42,14 @@ TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
   EXPECT_EQ(estimator.type, FlsType::kT3);
   EXPECT_EQ(estimator.NumRules(), 25);
 
+  // The plant model the gains are tuned on: the selection's choice on the committed log, and its table.
+  const FlsModel plant = ReadModelFile((dir / "identification/plant_model.json").string());
+  ASSERT_EQ(plant.inputs.size(), 4u);
+  EXPECT_EQ(plant.inputs[3].name, "t");
+  const nlohmann::json selection = ReadJsonFile((dir / "identification/plant_selection.json").string());
+  EXPECT_EQ(selection.at("candidates").size(), 18u);  // t1, t2, t3 x 2, 3 MFs x 3 regularisations
+  EXPECT_TRUE(fs::file_size(dir / "identification/plant_candidates.csv") > 500);
+
   const nlohmann::json summary = ReadJsonFile((dir / "tune/summary.json").string());
   const double initial = summary.at("initial_cost").get<double>();
   const double best = summary.at("best_cost").get<double>();
@@ -65,6 +74,10 @@ TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
     EXPECT_TRUE(IsPng(dir / "plots" / (std::string(png) + ".png"))) << png;
   }
   EXPECT_TRUE(fs::file_size(dir / "report.txt") > 500);
+  std::ifstream report(dir / "report.txt");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Validation on the true plant"), std::string::npos);
+  EXPECT_NE(text.find("truth cost: default gains"), std::string::npos);
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
   }

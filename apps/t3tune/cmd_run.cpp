@@ -41,6 +41,10 @@ void AddRunCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--seeds", opts->compare_seeds, "Seeds per Table 2 cell")->capture_default_str()->check(CLI::Range(1, 10000));
   AddThreadsOption(cmd, &opts->threads, "Threads (default: all cores)");
+  cmd->add_option("--ensemble", opts->ensemble_models,
+                  "Also tune over a bootstrap ensemble of N plant models and validate those gains (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   cmd->add_option("--seed", opts->seed, "Seed of the logging run and the tuner")->capture_default_str();
   cmd->add_flag("!--no-table", opts->identification_table, "Skip the identification table of the committed logs");
   cmd->add_flag("!--no-plots", opts->plots, "Skip the figures");

@@ -130,16 +130,31 @@ std::string WriteHtmlReport(const std::string& out_dir, const MainJobReport& rep
 
   h += "<h2 id=\"summary\">Summary</h2>\n<table>\n<tr><th>gains</th><th>tuning cost [1]</th>"
        "<th>tracking RMSE, case study [m]</th><th>energy [(units of u)^2 s]</th></tr>\n";
+  // The tuning cost is the spec's objective on the TRUE plant; the gains were tuned on the identified model.
   h += "<tr><td>default</td><td>" + Number(report.default_cost) + "</td><td>" + Number(report.default_tracking_rmse) +
        "</td><td>" + Number(report.default_energy) + "</td></tr>\n";
   h += "<tr><td>tuned</td><td>" + Number(report.tuned_cost) + "</td><td>" + Number(report.tuned_tracking_rmse) +
        "</td><td>" + Number(report.tuned_energy) + "</td></tr>\n</table>\n";
 
+  h += "<p>Gains tuned on the identified plant model, validated on the true plant (the spec's scenarios; "
+       "gap = truth - model):</p>\n<table>\n<tr><th>gains</th><th>cost, model</th><th>cost, truth</th><th>gap</th>"
+       "<th>tracking RMSE, model [m]</th><th>tracking RMSE, truth [m]</th><th>gap [m]</th></tr>\n";
+  const auto side_row = [](const char* label, const MainJobSide& m, const MainJobSide& t) {
+    return std::string("<tr><td>") + label + "</td><td>" + Number(m.cost) + "</td><td>" + Number(t.cost) + "</td><td>" +
+           Number(t.cost - m.cost) + "</td><td>" + Number(m.tracking_rmse) + "</td><td>" + Number(t.tracking_rmse) +
+           "</td><td>" + Number(t.tracking_rmse - m.tracking_rmse) + "</td></tr>\n";
+  };
+  h += side_row("default", report.default_model, report.default_truth);
+  h += side_row("tuned on the model", report.tuned_model, report.tuned_truth);
+  if (!report.ensemble.empty()) h += side_row("tuned on the ensemble", report.ensemble_model, report.ensemble_truth);
+  h += "</table>\n";
+
   h += ModelToTruthGap(out_dir);
 
   h += "<h2 id=\"tables\">Tables</h2>\n";
   for (const std::string& a : report.artefacts) {
-    if (!EndsWith(a, ".csv") || !fs::exists(a)) continue;
+    // Numeric tables only: a table with text cells (the selection's candidates) is in the artefact list.
+    if (!EndsWith(a, ".csv") || !fs::exists(a) || EndsWith(a, "candidates.csv")) continue;
     const CsvTable t = ReadCsv(a);
     if (t.NumRows() > kMaxTableRows || t.names.size() > kMaxTableColumns) continue;
     h += "<h3>" + HtmlEscape(Relative(a, out_dir)) + "</h3>\n" + CsvAsTable(t);

@@ -9,7 +9,10 @@
 #include "t3tune/deploy/c_code.hpp"
 #include "t3tune/deploy/controller_c_generator.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
+#include "t3tune/dynamics/model_plant.hpp"
+#include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/identify.hpp"
+#include "t3tune/ident/model_selection.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -22,7 +25,9 @@
 #include "workflows/table2_experiment.hpp"
 #include "t3tune/sim/noise.hpp"
 #include "t3tune/sim/rollout.hpp"
+#include "t3tune/tune/aggregate.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
 
@@ -112,6 +117,119 @@ FlsModel IdentifyEstimator(const MainJobOptions& o, const std::string& log_path,
   return m;
 }
 
+
+constexpr const char* kPlantLog = "case_study_var0.05.csv";
+
+// Step 3: F + d of the robot identified from its committed log, by cross-validated selection. The log's
+// F_true column is never read here (only the report's holdout check against it, after the choice).
+FlsModel IdentifyPlantModel(const MainJobOptions& o, int threads, MainJobReport* report, std::string* text) {
+  const std::string log_path = o.datasets_dir + "/" + kPlantLog;
+  const IdentLog log = ReadIdentLog(log_path);
+  const SelectionOptions so = PlantSelectionOptions(threads);
+  const IdentData data = PrepareIdentData(log, so.base.inputs, so.base.differentiator, so.base.split);
+  const SelectionResult r = SelectModel(data, so);
+  const std::string dir = o.out_dir + "/identification/";
+  WriteModelFile(dir + "plant_model.json", r.model);
+  WriteFileAtomic(dir + "plant_candidates.csv", r.TableCsv());
+  WriteJsonFileAtomic(dir + "plant_selection.json", r.ToJson());
+  for (const char* f : {"plant_model.json", "plant_candidates.csv", "plant_selection.json"}) report->artefacts.push_back(dir + f);
+  const CandidateResult& c = r.candidates[static_cast<size_t>(r.chosen)];
+  *text += Line("Plant model F + d identified from the robot's log (%s, inputs z1, z2, z3, t; selection over", kPlantLog);
+  *text += Line("  t1/t2/t3 x 2, 3 MFs x 3 regularisations, %d folds of 0.5 s blocks, %.1f s):", so.folds, r.seconds);
+  *text += Line("  chosen %s, cross-validation RMSE %.4f +- %.4f; holdout RMSE vs F_true %.4f",
+                c.candidate.Name().c_str(), c.mean_rmse, c.std_rmse, r.summary.validation_truth_rmse);
+  report->plant_model_name = c.candidate.Name();
+  report->plant_model_seconds = r.seconds;
+  if (o.ensemble_models > 0) {
+    BootstrapOptions b;
+    b.num_models = o.ensemble_models;
+    b.seed = o.seed;
+    b.num_threads = threads;
+    IdentifyOptions fit = r.chosen_options;
+    fit.num_threads = 1;
+    const auto start = Clock::now();
+    report->ensemble = BootstrapEnsemble(data, fit, b).models;
+    *text += Line("  bootstrap ensemble: %d models of the chosen candidate on resampled 0.5 s blocks (seed %llu, %.1f s)",
+                  b.num_models, static_cast<unsigned long long>(b.seed), Seconds(start));
+  }
+  return r.model;
+}
+
+}  // namespace
+
+SelectionOptions PlantSelectionOptions(int threads) {
+  SelectionOptions o;
+  o.base = CaseStudyIdentifyOptions(FlsType::kT1);
+  o.base.num_threads = threads;
+  o.types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
+  o.mfs = {2, 3};
+  o.regularisations = {1e-8, 1e-4, 1e-2};
+  o.folds = 5;
+  o.seed = 1;
+  o.num_threads = threads;
+  return o;
+}
+
+TuningSpec SpecOnPlants(const TuningSpec& spec, const std::vector<PlantPtr>& plants) {
+  TuningSpec out = spec;
+  out.scenarios.clear();
+  for (size_t p = 0; p < plants.size(); ++p) {
+    for (const SpecScenario& s : spec.scenarios) {
+      SpecScenario m = s;
+      m.config.scenario.plant = plants[p];
+      if (plants.size() > 1) m.name = "model_" + std::to_string(p) + "/" + s.name;
+      out.scenarios.push_back(std::move(m));
+    }
+  }
+  return out;
+}
+
+MainJobSide EvaluateSpec(const TuningSpec& spec, const std::vector<double>& x, int threads) {
+  RolloutProblem problem(spec);
+  std::unique_ptr<ScenarioExecutor> executor = MakeThreadExecutor(threads);
+  executor->Prepare(&problem);
+  std::vector<ScenarioOutcome> outcomes;
+  executor->Evaluate(x, &outcomes, [] { return false; });
+  std::vector<double> costs;
+  MainJobSide side;
+  int finished = 0;
+  for (const ScenarioOutcome& out : outcomes) {
+    costs.push_back(PenalizedScenarioCost(out, spec.options.divergence_penalty));
+    if (out.diverged) {
+      ++side.diverged;
+      continue;
+    }
+    side.tracking_rmse += out.terms[0];  // RolloutProblem::TermNames()[0] = tracking_rmse
+    ++finished;
+  }
+  side.cost = AggregateCosts(costs, spec.options.aggregate, spec.options.quantile);
+  side.tracking_rmse = finished > 0 ? side.tracking_rmse / finished : std::nan("");
+  return side;
+}
+
+namespace {
+
+// Tunes `spec` from its initial gains; returns the best point.
+TuneSummary TuneOn(const MainJobOptions& o, int threads, TuningSpec spec, const std::string& out_dir,
+                   MainJobReport* report) {
+  spec.options.max_evaluations = o.tune_evaluations;
+  spec.options.num_threads = threads;
+  spec.options.seed = o.seed;
+  spec.options.checkpoint_path = out_dir + "/checkpoint.json";
+  RolloutProblem problem(spec);
+  TuneSummary tune;
+  Tune(spec.options, &problem, &tune);
+  WriteTuneOutputs(out_dir, spec, tune);
+  for (const char* f : {"tuned.json", "history.csv", "summary.json"}) report->artefacts.push_back(out_dir + "/" + f);
+  return tune;
+}
+
+std::string SideBySideRow(const char* label, const MainJobSide& model, const MainJobSide& truth) {
+  return Line("  %-16s %-10.4f %-10.4f %+-9.4f %-10.4f %-10.4f %+-9.4f %d", label, model.cost, truth.cost,
+              truth.cost - model.cost, model.tracking_rmse, truth.tracking_rmse,
+              truth.tracking_rmse - model.tracking_rmse, truth.diverged);
+}
+
 }  // namespace
 
 bool MainJobOptions::IsValid(std::string* why) const {
@@ -119,6 +237,7 @@ bool MainJobOptions::IsValid(std::string* why) const {
   if (tune_evaluations < 1) return (*why = "MainJobOptions::tune_evaluations must be >= 1"), false;
   if (compare_seeds < 1) return (*why = "MainJobOptions::compare_seeds must be >= 1"), false;
   if (threads < 0) return (*why = "MainJobOptions::threads must be >= 0"), false;
+  if (ensemble_models < 0) return (*why = "MainJobOptions::ensemble_models must be >= 0"), false;
   return true;
 }
 
@@ -137,7 +256,8 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   const auto start = Clock::now();
   MainJobReport report;
   std::string& text = report.text;
-  text += Line("t3tune main job: the paper's case study (F = z1 + z2^2 + z3, d = sin(0.1 pi t), T = 10 s)");
+  text += Line("t3tune main job: the paper's case study (F = z1 + z2^2 + z3, d = sin(0.1 pi t), T = 10 s), tuned on a model\n"
+               "identified from the robot's log and validated on the true plant");
   text += "\n";
 
   if (o.identification_table) {
@@ -149,33 +269,63 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   const FlsModel estimator = IdentifyEstimator(o, log_path, &report, &text);
   text += "\n";
 
-  Progress("tuning the gains with the identified estimator in the loop ...");
-  TuningSpec spec = ReadTuningSpec(o.spec_path);
-  for (SpecScenario& s : spec.scenarios) s.config.controller.SetEstimatorModel(estimator);
-  spec.options.max_evaluations = o.tune_evaluations;
-  spec.options.num_threads = threads;
-  spec.options.seed = o.seed;
-  spec.options.checkpoint_path = o.out_dir + "/tune/checkpoint.json";
-  RolloutProblem problem(spec);
-  TuneSummary tune;
-  Tune(spec.options, &problem, &tune);
-  WriteTuneOutputs(o.out_dir + "/tune", spec, tune);
-  for (const char* f : {"tuned.json", "history.csv", "summary.json"}) report.artefacts.push_back(o.out_dir + "/tune/" + f);
+  Progress("identifying the plant's F + d from its log (selection) ...");
+  const FlsModel plant_model = IdentifyPlantModel(o, threads, &report, &text);
+  text += "\n";
+
+  // The tuner sees the identified model only: every scenario's plant is the model (the reference's zd3
+  // integrates the plant's F, so it follows the model too); the estimator is seeded from the robot log.
+  Progress("tuning the gains on the identified model ...");
+  TuningSpec truth_spec = ReadTuningSpec(o.spec_path);
+  for (SpecScenario& s : truth_spec.scenarios) s.config.controller.SetEstimatorModel(estimator);
+  const std::string model_path = o.out_dir + "/identification/plant_model.json";
+  const TuningSpec model_spec = SpecOnPlants(truth_spec, {std::make_shared<ModelPlant>(plant_model, model_path)});
+  const TuneSummary tune = TuneOn(o, threads, model_spec, o.out_dir + "/tune", &report);
+  RolloutProblem problem(model_spec);
   const ControllerConfig default_controller = problem.ControllerAt(tune.initial.x, 0);
   const ControllerConfig tuned_controller = problem.ControllerAt(tune.best.x, 0);
-  report.default_cost = tune.initial_cost();
-  report.tuned_cost = tune.best_cost();
-  text += Line("Tuning (%s, %zu scenarios, %d evaluations, %.1f s on %d threads):", o.spec_path.c_str(),
-               spec.scenarios.size(), tune.evaluations, tune.wall_seconds, threads);
-  text += Line("  cost: default gains %.4f -> tuned %.4f (%.1f %% lower)", tune.initial_cost(), tune.best_cost(),
-               100.0 * (1.0 - tune.best_cost() / tune.initial_cost()));
+  text += Line("Tuning on the identified model (%s, %zu scenarios, plant: the model; %d evaluations, %.1f s on %d threads):",
+               o.spec_path.c_str(), model_spec.scenarios.size(), tune.evaluations, tune.wall_seconds, threads);
+  text += Line("  cost on the model: default gains %.4f -> tuned %.4f (%.1f %% lower)", tune.initial_cost(),
+               tune.best_cost(), 100.0 * (1.0 - tune.best_cost() / tune.initial_cost()));
+
+  Progress("validating the default and the tuned gains on the true plant ...");
+  report.default_model = EvaluateSpec(model_spec, tune.initial.x, threads);
+  report.tuned_model = EvaluateSpec(model_spec, tune.best.x, threads);
+  report.default_truth = EvaluateSpec(truth_spec, tune.initial.x, threads);
+  report.tuned_truth = EvaluateSpec(truth_spec, tune.best.x, threads);
+  report.default_cost = report.default_truth.cost;
+  report.tuned_cost = report.tuned_truth.cost;
+  text += Line("Validation on the true plant (the spec's %zu scenarios; cost = the spec's objective, tracking = mean",
+               truth_spec.scenarios.size());
+  text += Line("  tracking RMSE; gap = truth - model):");
+  text += Line("  %-16s %-10s %-10s %-9s %-10s %-10s %-9s %s", "gains", "cost:model", "truth", "gap",
+               "track:model", "truth", "gap", "diverged");
+  text += SideBySideRow("default", report.default_model, report.default_truth);
+  text += SideBySideRow("tuned (model)", report.tuned_model, report.tuned_truth);
+  if (!report.ensemble.empty()) {
+    std::vector<PlantPtr> plants;
+    for (size_t k = 0; k < report.ensemble.size(); ++k) {
+      plants.push_back(std::make_shared<ModelPlant>(report.ensemble[k], "bootstrap model " + std::to_string(k)));
+    }
+    Progress("tuning the gains over the bootstrap ensemble ...");
+    const TuningSpec ensemble_spec = SpecOnPlants(truth_spec, plants);
+    const TuneSummary et = TuneOn(o, threads, ensemble_spec, o.out_dir + "/tune_ensemble", &report);
+    report.ensemble_model = EvaluateSpec(ensemble_spec, et.best.x, threads);
+    report.ensemble_truth = EvaluateSpec(truth_spec, et.best.x, threads);
+    text += SideBySideRow("tuned (ensemble)", report.ensemble_model, report.ensemble_truth);
+    text += Line("  (ensemble: %zu models x %zu scenarios, %d evaluations, %.1f s; its model side is the ensemble's)",
+                 report.ensemble.size(), truth_spec.scenarios.size(), et.evaluations, et.wall_seconds);
+  }
+  text += Line("  truth cost: default gains %.4f -> tuned on the model %.4f (%.1f %% lower)", report.default_cost,
+               report.tuned_cost, 100.0 * (1.0 - report.tuned_cost / report.default_cost));
 
   Progress("exporting the tuned controller ...");
   ParameterFile pf;
   pf.controller = tuned_controller;
   pf.provenance.spec = o.spec_path;
   pf.provenance.seed = o.seed;
-  pf.provenance.cost = tune.best_cost();
+  pf.provenance.cost = tune.best_cost();  // on the model, as tuned.json
   pf.provenance.date = UtcTimestamp();
   pf.provenance.source = "t3tune run";
   const std::string params_path = o.out_dir + "/export/t3tune_controller_params.json";
