@@ -35,6 +35,8 @@ ControllerConfig UnusualController() {
   c.sigma_dot_source = SigmaDotSource::kFiltered;
   c.adaptation_signal = AdaptationSignal::kTrackingError;
   c.estimator_target = EstimatorTarget::kPlant;
+  c.compensator_normalised = true;                  // the optional laws on: every gain is in use
+  c.tracking_target = TrackingTarget::kHoldManifold;
   c.ts = 2.5e-3;
   c.u_max = 7.25;
   std::mt19937_64 rng(11);

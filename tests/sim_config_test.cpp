@@ -79,7 +79,7 @@ TEST(SimConfig, ErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf("controller: {gains: {etta: 1}}"), "c.yaml: controller.gains.etta: unknown gain 'etta'");
   EXPECT_EQ(ErrorOf("controller: {parts: {optimal: maybe}}"),
             "c.yaml: controller.parts.optimal: expected true or false, got 'maybe'");
-  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml: controller.preset: 'best' is not one of default, paper");
+  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml: controller.preset: 'best' is not one of default, paper, hold_manifold");
   EXPECT_EQ(ErrorOf("simulation: {}"), "c.yaml: simulation: unknown key (allowed: controller, scenario)");
   EXPECT_EQ(ErrorOf("scenario: {t_final: 1}\ncontroller: [1, 2"), "c.yaml:2: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(ErrorOf("controller: {estimator_model: missing.json}").rfind("missing.json", 0), 0u);

@@ -24,7 +24,7 @@ void RunSimulate(const SimulateOptions& o) {
   ControllerPreset preset = ControllerPreset::kDefault;
   const bool has_preset = !o.preset.empty();
   if (has_preset && !StringToControllerPreset(o.preset, &preset)) {
-    throw InputError("--preset: '" + o.preset + "' is not one of default, paper");
+    throw InputError("--preset: '" + o.preset + "' is not one of " + ControllerPresetNames());
   }
   SimConfig config = o.config_path.empty() ? DefaultSimConfig(preset)
                                            : ReadSimConfig(o.config_path, has_preset ? &preset : nullptr);

@@ -19,7 +19,7 @@ inline double Clamp(double x, double lo, double hi) { return x < lo ? lo : (x > 
 void ControllerState::Reset(const ControllerConfig& config) {
   const ControllerGains& g = config.gains;
   uc = config.compensator_channel == CompensatorChannel::kU1 ? g[GainId::kUc1Init] : g[GainId::kUc2Init];
-  sigma1_prev = sigma1_dot = zeta_prev = e3_hat = 0.0;
+  sigma1_prev = sigma1_dot = zeta_prev = e3_hat = hold_offset = 0.0;
   u_prev[0] = u_prev[1] = 0.0;
   started = false;
   wbar.assign(config.estimator.flat.upper_rules.begin(), config.estimator.flat.upper_rules.end());
@@ -87,6 +87,32 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
   }
   out.fhat = delta_hat;
 
+  // Target e*: with hold_manifold, the minimum-norm zero of the linear drift model h(e) = h0 + j . e, where
+  // h = Delta_hat + e2 u1d is the e3 drift with the inputs at their reference. h0 = h(e) - j . e at the measured
+  // e (first-order filtered, time constant hold_tau; it starts at its first reading), e* = -h0 j / |j|^2.
+  double es[3] = {0.0, 0.0, 0.0};
+  if (config.tracking_target == TrackingTarget::kHoldManifold) {
+    const double j1 = g[GainId::kHoldJ1], j2 = g[GainId::kHoldJ2] + u1d, j3 = g[GainId::kHoldJ3];
+    const double jj = j1 * j1 + j2 * j2 + j3 * j3;
+    const double h0 = delta_hat + e2 * u1d - (j1 * e1 + j2 * e2 + j3 * e3);
+    if (st->started) {
+      st->hold_offset += ts / (g[GainId::kHoldTau] + ts) * (h0 - st->hold_offset);
+    } else {
+      st->hold_offset = h0;
+    }
+    if (jj > 0.0) {
+      // |e*| = |h0| / |j|, kept <= hold_max.
+      const double limit = g[GainId::kHoldMax] / std::sqrt(jj);
+      const double k = Clamp(-st->hold_offset / jj, -limit, limit);
+      es[0] = k * j1;
+      es[1] = k * j2;
+      es[2] = k * j3;
+    }
+  }
+  for (int i = 0; i < 3; ++i) out.e_target[i] = es[i];
+  // The law acts on the shifted error s = e - e* (e* is treated as constant over a step).
+  const double s1 = e1 - es[0], s2 = e2 - es[1], s3 = e3 - es[2];
+
   // sigma1' from measured signals: filtered difference, or the error dynamics with Delta_hat and the inputs
   // currently applied (u_prev; at the first sample u = ud is assumed).
   double sigma1_dot = st->sigma1_dot;
@@ -104,9 +130,9 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
   {
     const double l11 = g[GainId::kL11], l21 = g[GainId::kL21], l22 = g[GainId::kL22];
     const double l31 = g[GainId::kL31], l32 = g[GainId::kL32], l33 = g[GainId::kL33];
-    const double y1 = l11 * e1 + l21 * e2 + l31 * e3;  // y = L^T e
-    const double y2 = l22 * e2 + l32 * e3;
-    const double y3 = l33 * e3;
+    const double y1 = l11 * s1 + l21 * s2 + l31 * s3;  // y = L^T s
+    const double y2 = l22 * s2 + l32 * s3;
+    const double y3 = l33 * s3;
     pe1 = l11 * y1;  // Pe = L y
     pe2 = l21 * y1 + l22 * y2;
     pe3 = l31 * y1 + l32 * y2 + l33 * y3;
@@ -117,7 +143,7 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
     const double b2 = config.optimal_inputs == OptimalInputs::kBoth ? pe2 : 0.0;
     const double bb = b1 * b1 + b2 * b2;
     if (bb > 0.0) {
-      const double q = g[GainId::kQ0] * (e1 * e1 + e2 * e2 + e3 * e3);
+      const double q = g[GainId::kQ0] * (s1 * s1 + s2 * s2 + s3 * s3);
       const double r = std::sqrt(a * a + q * bb);
       const double denom = bb + g[GainId::kBReg];
       double coef = 0.0;
@@ -131,11 +157,21 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
     }
   }
 
-  // Compensator output (its integrator is advanced below, after saturation is known).
+  // Compensator output (its integrator is advanced below, after saturation is known). Its input gain
+  // gain_uc = d sigma1' / d u_c; normalised, u_c = uc / gain_uc (|gain_uc| kept >= uc_gain_guard, sign kept,
+  // + at 0) so that uc reaches sigma1' with gain 1 wherever the guard is inactive.
   const bool comp_u1 = config.compensator_channel == CompensatorChannel::kU1;
+  const double gain_uc = comp_u1 ? c1 + c3 * z2 : c2 + (config.couple_u1 ? c1 + c3 * z2 : 0.0);
+  double divide_by = 1.0;
+  if (config.compensator_normalised) {
+    const double guard = g[GainId::kUcGainGuard];
+    divide_by = std::fabs(gain_uc) >= guard ? gain_uc : (gain_uc < 0.0 ? -guard : guard);
+  }
+  out.uc_gain = divide_by;
+  const double uc_applied = st->uc / divide_by;
   if (parts.compensator) {
-    out.u_c[comp_u1 ? 0 : 1] = st->uc;
-    if (!comp_u1 && config.couple_u1) out.u_c[0] = st->uc;
+    out.u_c[comp_u1 ? 0 : 1] = uc_applied;
+    if (!comp_u1 && config.couple_u1) out.u_c[0] = uc_applied;
   }
   if (parts.feedforward) {
     out.u_ff[0] = u1d;
@@ -157,18 +193,19 @@ ControllerOutput Step(const ControllerConfig& config, const ControllerInput& in,
   // kappa = sigma1 + delta sig(sigma1')^(s/m),
   // uc' = -(eta sgn(kappa) + eps kappa + 1/(delta s/m) sig(sigma1')^(2 - s/m) + zeta').
   const double delta = g[GainId::kDelta], r_sm = g[GainId::kSOverM];
-  out.kappa = sigma1 + delta * SigPow(sigma1_dot, r_sm);
+  const double sigma1_target = c1 * es[0] + c2 * es[1] + c3 * es[2];  // 0 unless hold_manifold
+  out.kappa = sigma1 - sigma1_target + delta * SigPow(sigma1_dot, r_sm);
   if (parts.compensator) {
     const double sgn = Clamp(out.kappa / g[GainId::kSgnWidth], -1.0, 1.0);
     double duc = -ts * (g[GainId::kEta] * sgn + g[GainId::kEps] * out.kappa +
                         SigPow(sigma1_dot, 2.0 - r_sm) / (delta * r_sm));
     // zeta = sigma1' minus the compensator's own direct contribution to it (paper (46)).
-    const double gain_uc = comp_u1 ? c1 + c3 * z2 : c2 + (config.couple_u1 ? c1 + c3 * z2 : 0.0);
-    const double zeta = sigma1_dot - gain_uc * st->uc;
+    const double zeta = sigma1_dot - gain_uc * uc_applied;
     if (config.compensator_zeta && st->started) duc -= zeta - st->zeta_prev;
     st->zeta_prev = zeta;
     const int ch = comp_u1 ? 0 : 1;
-    const bool outward = (out.u[ch] > 0.0 && duc > 0.0) || (out.u[ch] < 0.0 && duc < 0.0);
+    const double du = duc / divide_by;  // the change of the applied u_c
+    const bool outward = (out.u[ch] > 0.0 && du > 0.0) || (out.u[ch] < 0.0 && du < 0.0);
     if (!(config.anti_windup && clipped[ch] && outward)) st->uc += duc;
   }
 

@@ -52,6 +52,18 @@ ControllerConfig MakeControllerConfig(ControllerPreset preset) {
   ControllerConfig c;
   c.preset = preset;
   if (preset == ControllerPreset::kDefault) return c;  // in-class defaults and GainInfo defaults
+  if (preset == ControllerPreset::kHoldManifold) {
+    // docs/controller.md ("The hold-manifold law"): the oracle benchmark's P with a lower q0 (no chattering),
+    // a slow offset filter and a bounded target (robust to measurement noise).
+    c.tracking_target = TrackingTarget::kHoldManifold;
+    c.gains.Set(GainId::kL11, 2.0);
+    c.gains.Set(GainId::kL22, 1.0);
+    c.gains.Set(GainId::kL33, 10.0);
+    c.gains.Set(GainId::kQ0, 100.0);
+    c.gains.Set(GainId::kHoldTau, 0.2);
+    c.gains.Set(GainId::kHoldMax, 0.6);
+    return c;
+  }
   // The paper's literal composition (docs/definitions.md, "Controller"; docs/controller.md): u1 = u1d + u_op + u_c,
   // u2 = u2d + u_c, u_op through u1 only, compensator on sigma1 = e2 + e3 with the zeta' term, sigma1' from
   // the model, adaptation by sigma1, Table 1's numbers.
@@ -87,6 +99,18 @@ ControllerConfig MakeControllerConfig(ControllerPreset preset) {
   g.SetUnchecked(GainId::kMu, 0.1);
   g.SetUnchecked(GainId::kWMax, 1e6);
   return c;
+}
+
+bool GainInUse(const ControllerConfig& config, GainId id) {
+  switch (id) {
+    case GainId::kUcGainGuard: return config.compensator_normalised;
+    case GainId::kHoldJ1:
+    case GainId::kHoldJ2:
+    case GainId::kHoldJ3:
+    case GainId::kHoldTau:
+    case GainId::kHoldMax: return config.tracking_target == TrackingTarget::kHoldManifold;
+    default: return true;
+  }
 }
 
 }  // namespace t3tune

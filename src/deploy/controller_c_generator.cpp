@@ -4,6 +4,7 @@
 
 #include "c_emitter.hpp"
 #include "controller_c_template.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 
 namespace t3tune {
@@ -166,6 +167,10 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
 CCode GenerateControllerC(const ControllerConfig& config, const CCodeOptions& options) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument("GenerateControllerC: " + why);
+  if (config.compensator_normalised || config.tracking_target != TrackingTarget::kZero) {
+    throw InputError("GenerateControllerC: compensator_normalised and tracking_target hold_manifold are not in the "
+                     "C export yet");
+  }
   const CEmitter e(options);
   // The numbers Step reads (estimator.flat) in the structure it uses (estimator.layout).
   const FlsModel model = EstimatorModelInUse(config.estimator);

@@ -125,9 +125,10 @@ std::string KnownGainNames() {
 
 // Every gain present, none unknown, each in range (or equal to the preset's literal value: presets such as
 // `paper` keep their numbers exactly, see ControllerGains::SetUnchecked).
-ControllerGains GainsFromJson(const json& j, const std::string& source, const ControllerGains& preset_gains) {
+ControllerGains GainsFromJson(const json& j, const std::string& source, const ControllerConfig& config) {
+  const ControllerGains& preset_gains = config.gains;
   ObjectReader r(j, source, "controller.gains");
-  ControllerGains g;
+  ControllerGains g = preset_gains;
   for (auto it = j.begin(); it != j.end(); ++it) {
     GainId id;
     if (!StringToGainId(it.key(), &id)) {
@@ -135,7 +136,8 @@ ControllerGains GainsFromJson(const json& j, const std::string& source, const Co
     }
   }
   for (const GainInfo& info : ControllerGainInfo()) {
-    if (!r.Has(info.name)) throw r.Error(info.name, "missing gain (a parameter file lists every gain)");
+    if (!r.Has(info.name) && !GainInUse(config, info.id)) continue;  // an optional law's gain, law off
+    if (!r.Has(info.name)) throw r.Error(info.name, "missing gain (a parameter file lists every gain in use)");
     const double v = r.Number(info.name);
     const bool in_range = std::isfinite(v) && v >= info.lower && v <= info.upper;
     if (!in_range && v != preset_gains[info.id]) {
@@ -163,7 +165,7 @@ ControllerParts PartsFromJson(const json& j, const std::string& source) {
 ControllerConfig ControllerFromJson(const json& j, const json& model_json, const std::string& source) {
   ObjectReader r(j, source, "controller");
   const ControllerPreset preset =
-      r.Enum<ControllerPreset>("preset", StringToControllerPreset, {"default", "paper"});
+      r.Enum<ControllerPreset>("preset", StringToControllerPreset, {"default", "paper", "hold_manifold"});
   ControllerConfig c = MakeControllerConfig(preset);
   c.ts = r.Positive("ts");
   c.u_max = r.Positive("u_max");
@@ -179,7 +181,12 @@ ControllerConfig ControllerFromJson(const json& j, const json& model_json, const
                                                  {"prediction_error", "sliding_variable", "tracking_error"});
   c.estimator_target =
       r.Enum<EstimatorTarget>("estimator_target", StringToEstimatorTarget, {"error_dynamics", "plant"});
-  c.gains = GainsFromJson(r.Get("gains"), source, c.gains);
+  // The optional laws (absent: off; files written before them have neither key).
+  if (r.Has("compensator_normalised")) c.compensator_normalised = r.Bool("compensator_normalised");
+  if (r.Has("tracking_target")) {
+    c.tracking_target = r.Enum<TrackingTarget>("tracking_target", StringToTrackingTarget, {"zero", "hold_manifold"});
+  }
+  c.gains = GainsFromJson(r.Get("gains"), source, c);
   r.RejectUnknown();
 
   const FlsModel model = ModelFromJson(model_json, source + ": model");
@@ -262,6 +269,8 @@ void CompareControllers(const ControllerConfig& a, const ControllerConfig& b, Di
   d->Value("controller.sigma_dot_source", a.sigma_dot_source, b.sigma_dot_source);
   d->Value("controller.adaptation_signal", a.adaptation_signal, b.adaptation_signal);
   d->Value("controller.estimator_target", a.estimator_target, b.estimator_target);
+  d->Value("controller.compensator_normalised", a.compensator_normalised, b.compensator_normalised);
+  d->Value("controller.tracking_target", a.tracking_target, b.tracking_target);
   for (const GainInfo& info : ControllerGainInfo()) {
     d->Number(std::string("controller.gains.") + info.name, a.gains[info.id], b.gains[info.id]);
   }

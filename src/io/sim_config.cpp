@@ -106,7 +106,7 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
                     ControllerConfig* c) {
   n.CheckKeys({"preset", "parts", "optimal_inputs", "compensator_channel", "couple_u1", "compensator_zeta",
                "anti_windup", "sigma_dot_source", "adaptation_signal", "estimator_target", "estimator_type",
-               "estimator_model", "u_max", "gains"});
+               "estimator_model", "u_max", "gains", "compensator_normalised", "tracking_target"});
   ControllerPreset preset = ControllerPreset::kDefault;
   ForKey(n, "preset", [&](const Node& v) { preset = v.Enum(&StringToControllerPreset, ControllerPresetNames()); });
   if (preset_override != nullptr) preset = *preset_override;
@@ -126,6 +126,9 @@ void ReadController(const Node& n, const std::string& base_dir, const Controller
   ForKey(n, "couple_u1", [&](const Node& v) { c->couple_u1 = v.Bool(); });
   ForKey(n, "compensator_zeta", [&](const Node& v) { c->compensator_zeta = v.Bool(); });
   ForKey(n, "anti_windup", [&](const Node& v) { c->anti_windup = v.Bool(); });
+  ForKey(n, "compensator_normalised", [&](const Node& v) { c->compensator_normalised = v.Bool(); });
+  ForKey(n, "tracking_target",
+         [&](const Node& v) { c->tracking_target = v.Enum(&StringToTrackingTarget, TrackingTargetNames()); });
   ForKey(n, "sigma_dot_source",
          [&](const Node& v) { c->sigma_dot_source = v.Enum(&StringToSigmaDotSource, SigmaDotSourceNames()); });
   ForKey(n, "adaptation_signal", [&](const Node& v) {
@@ -244,8 +247,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
 
 nlohmann::json ControllerSettingsToJson(const ControllerConfig& c) {
   nlohmann::json gains = nlohmann::json::object();
-  for (const GainInfo& info : ControllerGainInfo()) gains[info.name] = c.gains[info.id];
-  return {{"preset", ControllerPresetToString(c.preset)},
+  for (const GainInfo& info : ControllerGainInfo()) {
+    if (GainInUse(c, info.id)) gains[info.name] = c.gains[info.id];
+  }
+  nlohmann::json j = {{"preset", ControllerPresetToString(c.preset)},
           {"parts",
            {{"feedforward", c.parts.feedforward},
             {"optimal", c.parts.optimal},
@@ -264,6 +269,10 @@ nlohmann::json ControllerSettingsToJson(const ControllerConfig& c) {
           {"u_max", c.u_max},
           {"ts", c.ts},
           {"gains", gains}};
+  // The optional laws are written only when on (files from before them stay fixed points).
+  if (c.compensator_normalised) j["compensator_normalised"] = true;
+  if (c.tracking_target != TrackingTarget::kZero) j["tracking_target"] = TrackingTargetToString(c.tracking_target);
+  return j;
 }
 
 nlohmann::json ControllerConfigToJson(const ControllerConfig& c) {

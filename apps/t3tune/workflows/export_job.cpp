@@ -43,7 +43,7 @@ ExportJob RunExportJob(const ExportRequest& o) {
   } else {
     ControllerPreset preset;
     if (!StringToControllerPreset(o.preset, &preset)) {
-      throw InputError("--preset: '" + o.preset + "' is not one of default, paper");
+      throw InputError("--preset: '" + o.preset + "' is not one of " + ControllerPresetNames());
     }
     pf.controller = MakeControllerConfig(preset);
     pf.provenance.date = UtcTimestamp();

@@ -34,6 +34,8 @@ struct ControllerOutput {
   double u_c[2] = {0.0, 0.0};   // compensator part (as added to each channel)
   double e[3] = {0.0, 0.0, 0.0};  // measured error z - zd
   double fhat = 0.0;            // Delta_hat, the estimate of F(z) - F(zd) + d
+  double e_target[3] = {0.0, 0.0, 0.0};  // e*, the point the law steers e to (0 unless hold_manifold)
+  double uc_gain = 1.0;         // the compensator's input gain as divided by (1 unless normalised)
   double sigma1 = 0.0, sigma1_dot = 0.0, kappa = 0.0;
   bool saturated = false;       // some channel was clipped
 };
@@ -46,6 +48,7 @@ struct ControllerState {
   double sigma1_dot = 0.0;       // filter state
   double zeta_prev = 0.0;
   double e3_hat = 0.0;           // observer of e3 (prediction-error adaptation)
+  double hold_offset = 0.0;      // filtered offset h0 of the hold-manifold target
   double u_prev[2] = {0.0, 0.0}; // inputs currently applied (held from the previous step)
   bool started = false;          // false before the first Step
   std::vector<double> wbar, wlow;  // adapted FLS consequents

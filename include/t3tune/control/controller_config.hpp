@@ -7,11 +7,13 @@
 //   std::string why;
 //   if (!c.IsValid(&why)) ...                                  // "ControllerConfig::u_max = 0; must be > 0"
 //
-// Presets (docs/controller.md explains both):
+// Presets (docs/controller.md explains each):
 //   paper   - the literal composition of the paper: u1 = u1d + u_op + u_c, u2 = u2d + u_c (paper (5)/(55)),
 //             u_op single-input through u1 (paper (27)), compensator on sigma1 = e2 + e3 with Table 1's gains
 //             (s/m = 2, delta = 0.001, eta = 0.1, eps = 0.001), adaptation driven by sigma1 with mu = 0.1.
 //   default - the composition designed here (see docs/controller.md).
+//   hold_manifold - the default composition steering e to the hold manifold (tracking_target hold_manifold)
+//             with P = diag(4, 1, 100), q0 = 100, hold_tau = 0.2 s, hold_max = 0.6.
 #pragma once
 
 #include <string>
@@ -25,9 +27,10 @@
 
 namespace t3tune {
 
-enum class ControllerPreset { kPaper, kDefault };
+enum class ControllerPreset { kPaper, kDefault, kHoldManifold };
 inline constexpr EnumName<ControllerPreset> kControllerPresetNames[] = {
-    {ControllerPreset::kDefault, "default"}, {ControllerPreset::kPaper, "paper"}};
+    {ControllerPreset::kDefault, "default"}, {ControllerPreset::kPaper, "paper"},
+    {ControllerPreset::kHoldManifold, "hold_manifold"}};
 T3TUNE_ENUM_FUNCTIONS(ControllerPreset, kControllerPresetNames)
 
 // Signals the controller can compute from what it sees; the estimator's inputs are chosen by the model's
@@ -77,6 +80,15 @@ inline constexpr EnumName<SigmaDotSource> kSigmaDotSourceNames[] = {
     {SigmaDotSource::kModel, "model"}, {SigmaDotSource::kFiltered, "filtered"}};
 T3TUNE_ENUM_FUNCTIONS(SigmaDotSource, kSigmaDotSourceNames)
 
+// The point the optimal part and the compensator steer the error to (docs/controller.md, "The hold-manifold
+// law"). kZero: e* = 0. kHoldManifold: e* = kappa (j1, j2 + u1d, j3), the minimum-norm zero of the linear model
+// h(e) = h0 + j . e of the e3 drift h = Delta_hat + e2 u1d, with h0 read from the estimate at the measured e
+// and low-pass filtered (gain `hold_tau`); the gradient j = (hold_j1, hold_j2 + u1d, hold_j3) is a design gain.
+enum class TrackingTarget { kZero, kHoldManifold };
+inline constexpr EnumName<TrackingTarget> kTrackingTargetNames[] = {
+    {TrackingTarget::kZero, "zero"}, {TrackingTarget::kHoldManifold, "hold_manifold"}};
+T3TUNE_ENUM_FUNCTIONS(TrackingTarget, kTrackingTargetNames)
+
 // Which parts are on (docs/definitions.md, "Controller": each can be switched off).
 struct ControllerParts {
   bool feedforward = true;   // u = ud + ...
@@ -112,6 +124,10 @@ struct ControllerConfig {
   CompensatorChannel compensator_channel = CompensatorChannel::kU1;
   bool couple_u1 = false;            // paper (5)/(55): u1 also receives the u2 compensator
   bool compensator_zeta = false;     // include the zeta' term of paper (54) (zeta from the measured sigma1')
+  // Divide u_c by its input gain g_c = d sigma1' / d u_c (c1 + c3 z2 on u1; c2 [+ c1 + c3 z2] on u2), so that
+  // u_c reaches sigma1' with gain 1 as paper (54) assumes; |g_c| is kept >= gain `uc_gain_guard`.
+  bool compensator_normalised = false;
+  TrackingTarget tracking_target = TrackingTarget::kZero;
   bool anti_windup = true;           // freeze the compensator integrator while its channel saturates outward
   SigmaDotSource sigma_dot_source = SigmaDotSource::kModel;
   AdaptationSignal adaptation_signal = AdaptationSignal::kPredictionError;
@@ -126,5 +142,10 @@ struct ControllerConfig {
 };
 
 ControllerConfig MakeControllerConfig(ControllerPreset preset);
+
+// False for a gain that only one optional law reads while that law is off: uc_gain_guard without
+// compensator_normalised, hold_* without tracking_target hold_manifold. Files list every gain in use (the
+// others may be left out and then keep their defaults), so files written before these laws existed still load.
+bool GainInUse(const ControllerConfig& config, GainId id);
 
 }  // namespace t3tune

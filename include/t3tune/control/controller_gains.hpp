@@ -33,6 +33,11 @@ enum class GainId : int {
   kSgnWidth,      // boundary layer of sgn(kappa): sgn(x) -> clamp(x / width, -1, 1)
   kDerivTau,      // time constant [s] of the first-order filter on the numerical derivative of sigma1
   kUc1Init, kUc2Init,  // initial values of the compensator integrator of u1 and u2 (Table 1: -5, -1)
+  kUcGainGuard,   // smallest |input gain| the normalised compensator divides by
+  // Hold-manifold target (tracking_target: hold_manifold): gradient (j1, j2 + u1d, j3) of the linear model of
+  // the e3 drift, and the time constant [s] of the filter on its offset.
+  kHoldJ1, kHoldJ2, kHoldJ3, kHoldTau,
+  kHoldMax,       // |e*| is kept <= hold_max (the manifold is only trusted near e = 0)
   // Estimator adaptation (docs/definitions.md, "Online adaptation").
   kMu,            // learning rate
   kObserverGain,  // L of the e3 observer whose prediction error can drive the adaptation [1/s]
