@@ -171,5 +171,32 @@ TEST(HoldManifoldPreset, WithinTenPercentOfTheOracleWithoutChattering) {
   }
 }
 
+// The gains `t3tune tune --spec tuning/hold_manifold.yaml` finds (60 evaluations; its best point, copied from
+// tuned.json) re-simulated: within 10 % of the oracle without noise and at r = 1e-6, not at r = 1e-4
+// (docs/results.md): the tuning objective prices energy and was tuned without measurement noise.
+TEST(HoldManifoldPreset, TunedGainsAsDocumented) {
+  ControllerConfig c = MakeControllerConfig(ControllerPreset::kHoldManifold);
+  c.gains.Set("l11", 1.8915456997844322);
+  c.gains.Set("l22", 0.8228332294553574);
+  c.gains.Set("l33", 7.358492026232214);
+  c.gains.Set("q0", 113.66800597706019);
+  c.gains.Set("hold_tau", 0.17953189314004042);
+  c.gains.Set("hold_max", 0.59041537693016);
+  c.gains.Set("hold_j1", 0.9622500468681485);
+  c.gains.Set("hold_j2", 0.007860697842164477);
+  c.gains.Set("hold_j3", 1.022032224456817);
+  const double r[3] = {0.0, 1e-6, 1e-4}, rmse[3] = {0.7802, 0.7739, 1.0057}, tv[3] = {28.8, 18882.8, 106654.4};
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(r[k]);
+    Scenario s;
+    s.measurement_noise_variance = r[k] / s.ts;
+    FuzzySmcController controller(c);
+    LoopWorkspace ws;
+    const RolloutResult res = Simulate(&controller, s, &ws);
+    EXPECT_NEAR(res.metrics.tracking_rmse, rmse[k], 0.005);
+    EXPECT_NEAR(res.metrics.total_variation, tv[k], 0.02 * tv[k]);
+  }
+}
+
 }  // namespace
 }  // namespace t3tune

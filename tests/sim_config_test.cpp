@@ -85,6 +85,19 @@ TEST(SimConfig, ErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf("controller: {estimator_model: missing.json}").rfind("missing.json", 0), 0u);
 }
 
+// The optional laws are selected by name (docs/formats.md); the preset hold_manifold turns the target on.
+TEST(SimConfig, OptionalLawsByName) {
+  const SimConfig c = ParseSimConfig("controller: {tracking_target: hold_manifold, compensator_normalised: true}",
+                                     "c.yaml", "");
+  EXPECT_EQ(c.controller.tracking_target, TrackingTarget::kHoldManifold);
+  EXPECT_TRUE(c.controller.compensator_normalised);
+  EXPECT_EQ(ParseSimConfig("controller: {preset: hold_manifold}", "c.yaml", "").controller.tracking_target,
+            TrackingTarget::kHoldManifold);
+  EXPECT_EQ(ParseSimConfig("", "c.yaml", "").controller.tracking_target, TrackingTarget::kZero);
+  EXPECT_EQ(ErrorOf("controller: {tracking_target: manifold}"),
+            "c.yaml: controller.tracking_target: 'manifold' is not one of zero, hold_manifold");
+}
+
 TEST(SimConfig, GainsJson) {
   ControllerGains g;
   ApplyGainsJson(nlohmann::json::parse(R"({"gains": {"eta": 0.3, "q0": 2}})"), "p.json", &g);

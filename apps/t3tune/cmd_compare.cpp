@@ -38,7 +38,7 @@ void RunCompare(const CompareOptions& o) {
   Table2Options t;
   ControllerPreset preset;
   if (!StringToControllerPreset(o.preset, &preset)) {
-    throw InputError("--preset: expected paper or default, got '" + o.preset + "'");
+    throw InputError("--preset: expected one of " + ControllerPresetNames() + ", got '" + o.preset + "'");
   }
   t.controller = MakeControllerConfig(preset);
   t.gains.clear();
@@ -100,7 +100,7 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--log-seed", opts->log_seed, "Seed of the generated identification log")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per cell")->capture_default_str()->check(CLI::Range(1, 100000));
   AddThreadsOption(cmd, &opts->threads, "OpenMP threads (default: all cores)");
-  cmd->add_option("--preset", opts->preset, "Controller preset of the common gains: default or paper")
+  cmd->add_option("--preset", opts->preset, "Controller preset of the common gains: default, paper or hold_manifold")
       ->capture_default_str();
   cmd->add_option("--gains", opts->gains, "common (one untuned set) and/or tuned (re-tuned per type)")
       ->delimiter(',')

@@ -69,7 +69,7 @@ void AddSimulateCommand(CLI::App& app) {
       "A tuned.json given to --params brings the scenario it was tuned on unless --config is given.\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML; keys and defaults: docs/formats.md#sim-config-yaml)");
-  cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");
+  cmd->add_option("--preset", opts->preset, "Controller preset: default, paper or hold_manifold (overrides the config's)");
   cmd->add_option("--params", opts->params_path, "JSON with {\"gains\": {name: value}} applied on top");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->callback([opts] { RunSimulate(*opts); });
