@@ -79,13 +79,26 @@ TEST(SimConfig, ErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf("controller: {gains: {etta: 1}}"), "c.yaml:1: controller.gains.etta: unknown gain 'etta'");
   EXPECT_EQ(ErrorOf("controller: {parts: {optimal: maybe}}"),
             "c.yaml:1: controller.parts.optimal: expected true or false, got 'maybe'");
-  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml:1: controller.preset: 'best' is not one of default, paper");
+  EXPECT_EQ(ErrorOf("controller: {preset: best}"), "c.yaml:1: controller.preset: 'best' is not one of default, paper, hold_manifold");
   EXPECT_EQ(ErrorOf("simulation: {}"), "c.yaml:1: simulation: unknown key (allowed: controller, scenario)");
   // The line is the offending value's (or key's) own line in the file.
   EXPECT_EQ(ErrorOf("scenario:\n  t_final: 1\n  ts: abc\n"), "c.yaml:3: scenario.ts: expected a number, got 'abc'");
   EXPECT_EQ(ErrorOf("scenario:\n  t_final: 1\n\n  integrater: rk4\n").rfind("c.yaml:4: scenario.integrater: unknown key", 0), 0u);
   EXPECT_EQ(ErrorOf("scenario: {t_final: 1}\ncontroller: [1, 2"), "c.yaml:2: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(ErrorOf("controller: {estimator_model: missing.json}").rfind("missing.json", 0), 0u);
+}
+
+// The optional laws are selected by name (docs/formats.md); the preset hold_manifold turns the target on.
+TEST(SimConfig, OptionalLawsByName) {
+  const SimConfig c = ParseSimConfig("controller: {tracking_target: hold_manifold, compensator_normalised: true}",
+                                     "c.yaml", "");
+  EXPECT_EQ(c.controller.tracking_target, TrackingTarget::kHoldManifold);
+  EXPECT_TRUE(c.controller.compensator_normalised);
+  EXPECT_EQ(ParseSimConfig("controller: {preset: hold_manifold}", "c.yaml", "").controller.tracking_target,
+            TrackingTarget::kHoldManifold);
+  EXPECT_EQ(ParseSimConfig("", "c.yaml", "").controller.tracking_target, TrackingTarget::kZero);
+  EXPECT_EQ(ErrorOf("controller: {tracking_target: manifold}"),
+            "c.yaml: controller.tracking_target: 'manifold' is not one of zero, hold_manifold");
 }
 
 TEST(SimConfig, GainsJson) {

@@ -25,7 +25,7 @@ void RunSimulate(const SimulateOptions& o) {
   ControllerPreset preset = ControllerPreset::kDefault;
   const bool has_preset = !o.preset.empty();
   if (has_preset && !StringToControllerPreset(o.preset, &preset)) {
-    throw InputError("--preset: '" + o.preset + "' is not one of default, paper");
+    throw InputError("--preset: '" + o.preset + "' is not one of " + ControllerPresetNames());
   }
   SimConfig config = o.config_path.empty() ? DefaultSimConfig(preset)
                                            : ReadSimConfig(o.config_path, has_preset ? &preset : nullptr);
@@ -77,7 +77,7 @@ void AddSimulateCommand(CLI::App& app) {
       "A tuned.json given to --params brings the scenario it was tuned on unless --config is given.\n"
       "A diverged run is reported in summary.json (\"diverged\": true) and is not an error.");
   cmd->add_option("--config", opts->config_path, "Simulation config (YAML; keys and defaults: docs/formats.md#sim-config-yaml)");
-  cmd->add_option("--preset", opts->preset, "Controller preset: default or paper (overrides the config's)");
+  cmd->add_option("--preset", opts->preset, "Controller preset: default, paper or hold_manifold (overrides the config's)");
   cmd->add_option("--params", opts->params_path, "JSON with {\"gains\": {name: value}} applied on top");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->callback([opts] { RunSimulate(*opts); });

@@ -4,6 +4,7 @@
 
 #include "c_emitter.hpp"
 #include "controller_c_template.hpp"
+#include "t3tune/core/input_error.hpp"
 #include "t3tune/deploy/parameter_file.hpp"
 
 namespace t3tune {
@@ -170,6 +171,10 @@ CCode GenerateControllerC(const ControllerConfig& config, const CCodeOptions& op
     throw std::invalid_argument(
         "GenerateControllerC: an estimator with first-order consequents is not supported by the controller's C code "
         "(export the model alone with GenerateFlsC)");
+  }
+  if (config.compensator_normalised || config.tracking_target != TrackingTarget::kZero) {
+    throw InputError("GenerateControllerC: compensator_normalised and tracking_target hold_manifold are not in the "
+                     "C export yet");
   }
   const CEmitter e(options);
   // The numbers Step reads (estimator.flat) in the structure it uses (estimator.layout).

@@ -55,16 +55,18 @@ std::string KnownGainNames() {
 
 // Every gain present, none unknown, each in range (or equal to the preset's literal value: presets such as
 // `paper` keep their numbers exactly, see ControllerGains::SetUnchecked).
-ControllerGains GainsFromJson(const JsonNode& n, const ControllerGains& preset_gains) {
+ControllerGains GainsFromJson(const JsonNode& n, const ControllerConfig& config) {
+  const ControllerGains& preset_gains = config.gains;
   std::set<std::string> known;
   for (const GainInfo& info : ControllerGainInfo()) known.insert(info.name);
   if (!n.value().is_object()) n.Fail("expected a JSON object, got " + JsonNode::Brief(n.value()));
   for (auto it = n.value().begin(); it != n.value().end(); ++it) {
     if (known.count(it.key()) == 0) n.FailKey(it.key(), "unknown gain (known: " + KnownGainNames() + ")");
   }
-  ControllerGains g;
+  ControllerGains g = preset_gains;
   for (const GainInfo& info : ControllerGainInfo()) {
-    if (!n.Has(info.name)) n.FailKey(info.name, "missing gain (a parameter file lists every gain)");
+    if (!n.Has(info.name) && !GainInUse(config, info.id)) continue;  // an optional law's gain, law off
+    if (!n.Has(info.name)) n.FailKey(info.name, "missing gain (a parameter file lists every gain in use)");
     const JsonNode value = n.Get(info.name);
     const double v = value.Number();
     const bool in_range = v >= info.lower && v <= info.upper;
@@ -91,7 +93,7 @@ ControllerParts PartsFromJson(const JsonNode& n) {
 ControllerConfig ControllerFromJson(const JsonNode& n, const json& model_json, const std::string& source) {
   n.CheckKeys({"preset", "ts", "u_max", "parts", "optimal_inputs", "compensator_channel", "couple_u1",
                "compensator_zeta", "anti_windup", "sigma_dot_source", "adaptation_signal", "estimator_target",
-               "gains"});
+               "compensator_normalised", "tracking_target", "gains"});
   const ControllerPreset preset = n.Get("preset").Enum(&StringToControllerPreset, ControllerPresetNames());
   ControllerConfig c = MakeControllerConfig(preset);
   c.ts = n.Get("ts").Positive();
@@ -105,7 +107,10 @@ ControllerConfig ControllerFromJson(const JsonNode& n, const json& model_json, c
   c.sigma_dot_source = n.Get("sigma_dot_source").Enum(&StringToSigmaDotSource, SigmaDotSourceNames());
   c.adaptation_signal = n.Get("adaptation_signal").Enum(&StringToAdaptationSignal, AdaptationSignalNames());
   c.estimator_target = n.Get("estimator_target").Enum(&StringToEstimatorTarget, EstimatorTargetNames());
-  c.gains = GainsFromJson(n.Get("gains"), c.gains);
+  // The optional laws (absent: off; files written before them have neither key).
+  if (n.Has("compensator_normalised")) c.compensator_normalised = n.Get("compensator_normalised").Bool();
+  if (n.Has("tracking_target")) c.tracking_target = n.Get("tracking_target").Enum(&StringToTrackingTarget, TrackingTargetNames());
+  c.gains = GainsFromJson(n.Get("gains"), c);
 
   const FlsModel model = ModelFromJson(model_json, source + ": model");
   for (size_t i = 0; i < model.inputs.size(); ++i) {
@@ -187,6 +192,8 @@ void CompareControllers(const ControllerConfig& a, const ControllerConfig& b, Di
   d->Value("controller.sigma_dot_source", a.sigma_dot_source, b.sigma_dot_source);
   d->Value("controller.adaptation_signal", a.adaptation_signal, b.adaptation_signal);
   d->Value("controller.estimator_target", a.estimator_target, b.estimator_target);
+  d->Value("controller.compensator_normalised", a.compensator_normalised, b.compensator_normalised);
+  d->Value("controller.tracking_target", a.tracking_target, b.tracking_target);
   for (const GainInfo& info : ControllerGainInfo()) {
     d->Number(std::string("controller.gains.") + info.name, a.gains[info.id], b.gains[info.id]);
   }
