@@ -245,7 +245,7 @@ py::dict Simulate(py::object config, py::object preset, py::object params, py::o
   if (has_preset) {
     const std::string name = preset.cast<std::string>();
     if (!StringToControllerPreset(name, &preset_value)) {
-      throw InputError("preset: '" + name + "' is not one of default, paper");
+      throw InputError("preset: '" + name + "' is not one of " + ControllerPresetNames());
     }
   }
   const ControllerPreset* override_preset = has_preset ? &preset_value : nullptr;

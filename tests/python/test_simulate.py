@@ -67,7 +67,7 @@ def test_simulate_bad_config_has_the_cli_message(cli, tmp_path):
         t3tune.simulate({"scenario": {"t_final": float("nan")}})
     with pytest.raises(t3tune.InputError, match=r"^config: scenario.t_finale: unknown key"):
         t3tune.simulate({"scenario": {"t_finale": 1.0}})
-    with pytest.raises(t3tune.InputError, match="preset: 'fast' is not one of default, paper"):
+    with pytest.raises(t3tune.InputError, match="preset: 'fast' is not one of default, paper, hold_manifold"):
         t3tune.simulate(preset="fast")
 
 
