@@ -1,6 +1,7 @@
 #include "t3tune/core/json_node.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/quote.hpp"
@@ -66,6 +67,20 @@ std::vector<double> JsonNode::Numbers() const {
   std::vector<double> out;
   out.reserve(value_->size());
   for (size_t i = 0; i < value_->size(); ++i) out.push_back(Element(i).Number());
+  return out;
+}
+
+double JsonNode::NumberOrNaN() const {
+  if (value_->is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!value_->is_number()) Fail("expected a number or null, got " + Brief(*value_));
+  return value_->get<double>();
+}
+
+std::vector<double> JsonNode::NumbersOrNaN() const {
+  if (!value_->is_array()) Fail("expected an array of numbers, got " + Brief(*value_));
+  std::vector<double> out;
+  out.reserve(value_->size());
+  for (size_t i = 0; i < value_->size(); ++i) out.push_back(Element(i).NumberOrNaN());
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "t3tune/core/json_node.hpp"
 
 namespace t3tune {
 namespace {
@@ -22,41 +23,6 @@ nlohmann::json Numbers(const std::vector<double>& v) {
   for (double d : v) a.push_back(Number(d));
   return a;
 }
-
-class Reader {
- public:
-  explicit Reader(const std::string& path) : path_(path) {}
-
-  const nlohmann::json& At(const nlohmann::json& j, const char* key, const std::string& where) const {
-    if (!j.is_object() || !j.contains(key)) throw InputError::AtKey(path_, where + key, "missing");
-    return j.at(key);
-  }
-  double Double(const nlohmann::json& j, const std::string& where) const {
-    if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!j.is_number()) throw InputError::AtKey(path_, where, "expected a number");
-    return j.get<double>();
-  }
-  std::vector<double> Doubles(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_array()) throw InputError::AtKey(path_, where, "expected an array of numbers");
-    std::vector<double> v;
-    for (size_t i = 0; i < j.size(); ++i) v.push_back(Double(j[i], where + "[" + std::to_string(i) + "]"));
-    return v;
-  }
-  int Int(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_number_integer()) throw InputError::AtKey(path_, where, "expected an integer");
-    return j.get<int>();
-  }
-  [[noreturn]] void Fail(const std::string& where, const std::string& what) const {
-    throw InputError::AtKey(path_, where, what);
-  }
-  bool Bool(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_boolean()) throw InputError::AtKey(path_, where, "expected true or false");
-    return j.get<bool>();
-  }
-
- private:
-  std::string path_;
-};
 
 nlohmann::json RecordToJson(const EvaluationRecord& r) {
   nlohmann::json outcomes = nlohmann::json::array();
@@ -83,74 +49,70 @@ struct RecordShape {
   size_t num_scenarios = 0;
 };
 
-RecordShape ShapeFromIdentity(const nlohmann::json& identity, const Reader& rd) {
+RecordShape ShapeFromIdentity(const JsonNode& identity) {
   RecordShape shape;
-  const nlohmann::json& vars = rd.At(identity, "variables", "identity.");
-  if (!vars.is_array() || vars.empty()) rd.Fail("identity.variables", "expected a non-empty array");
-  for (size_t i = 0; i < vars.size(); ++i) {
-    const std::string w = "identity.variables[" + std::to_string(i) + "].";
-    shape.lower.push_back(rd.Double(rd.At(vars[i], "lower", w), w + "lower"));
-    shape.upper.push_back(rd.Double(rd.At(vars[i], "upper", w), w + "upper"));
-    if (!(shape.lower.back() <= shape.upper.back())) rd.Fail(w + "lower", "expected finite bounds, lower <= upper");
+  const JsonNode vars = identity.Get("variables");
+  if (vars.Size() == 0) vars.Fail("expected a non-empty array");
+  for (size_t i = 0; i < vars.Size(); ++i) {
+    const JsonNode v = vars.Element(i);
+    shape.lower.push_back(v.Get("lower").NumberOrNaN());
+    shape.upper.push_back(v.Get("upper").NumberOrNaN());
+    if (!(shape.lower.back() <= shape.upper.back())) v.Get("lower").Fail("expected finite bounds, lower <= upper");
   }
-  const int m = rd.Int(rd.At(identity, "num_scenarios", "identity."), "identity.num_scenarios");
-  if (m < 1) rd.Fail("identity.num_scenarios", "expected an integer >= 1");
-  shape.num_scenarios = static_cast<size_t>(m);
+  shape.num_scenarios = static_cast<size_t>(identity.Get("num_scenarios").Integer(1, std::numeric_limits<int>::max()));
   return shape;
 }
 
-EvaluationRecord RecordFromJson(const nlohmann::json& j, const Reader& rd, const std::string& where,
-                                const RecordShape& shape, int start, int index) {
+int Int(const JsonNode& n) {
+  return static_cast<int>(n.Integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
+
+EvaluationRecord RecordFromJson(const JsonNode& n, const RecordShape& shape, int start, int index) {
   EvaluationRecord r;
-  r.start = rd.Int(rd.At(j, "start", where), where + "start");
-  r.index_in_start = rd.Int(rd.At(j, "index", where), where + "index");
-  r.u = rd.Doubles(rd.At(j, "u", where), where + "u");
-  r.x = rd.Doubles(rd.At(j, "x", where), where + "x");
-  r.cost = rd.Double(rd.At(j, "cost", where), where + "cost");
-  r.scenario_costs = rd.Doubles(rd.At(j, "scenario_costs", where), where + "scenario_costs");
-  r.num_diverged = rd.Int(rd.At(j, "num_diverged", where), where + "num_diverged");
-  const nlohmann::json& outs = rd.At(j, "outcomes", where);
-  if (!outs.is_array()) rd.Fail(where + "outcomes", "expected an array");
-  for (size_t i = 0; i < outs.size(); ++i) {
-    const std::string w = where + "outcomes[" + std::to_string(i) + "].";
+  r.start = Int(n.Get("start"));
+  r.index_in_start = Int(n.Get("index"));
+  r.u = n.Get("u").NumbersOrNaN();
+  r.x = n.Get("x").NumbersOrNaN();
+  r.cost = n.Get("cost").NumberOrNaN();
+  r.scenario_costs = n.Get("scenario_costs").NumbersOrNaN();
+  r.num_diverged = Int(n.Get("num_diverged"));
+  const JsonNode outs = n.Get("outcomes");
+  for (size_t i = 0; i < outs.Size(); ++i) {
+    const JsonNode out = outs.Element(i);
     ScenarioOutcome o;
-    o.cost = rd.Double(rd.At(outs[i], "cost", w), w + "cost");
-    o.diverged = rd.Bool(rd.At(outs[i], "diverged", w), w + "diverged");
-    o.progress = rd.Double(rd.At(outs[i], "progress", w), w + "progress");
-    o.terms = rd.Doubles(rd.At(outs[i], "terms", w), w + "terms");
+    o.cost = out.Get("cost").NumberOrNaN();
+    o.diverged = out.Get("diverged").Bool();
+    o.progress = out.Get("progress").NumberOrNaN();
+    o.terms = out.Get("terms").NumbersOrNaN();
     r.outcomes.push_back(std::move(o));
   }
   // Everything later code indexes by variable or by scenario is checked here, so a short array is a message,
   // not a read past the end.
   const auto expect_size = [&](const char* key, size_t got, size_t want, const char* of) {
     if (got != want) {
-      rd.Fail(where + key, "expected " + std::to_string(want) + " entries (one per " + of + "), got " +
-                               std::to_string(got));
+      n.Get(key).Fail("expected " + std::to_string(want) + " entries (one per " + of + "), got " + std::to_string(got));
     }
   };
   expect_size("u", r.u.size(), shape.lower.size(), "variable");
   expect_size("x", r.x.size(), shape.lower.size(), "variable");
   expect_size("scenario_costs", r.scenario_costs.size(), shape.num_scenarios, "scenario");
   expect_size("outcomes", r.outcomes.size(), shape.num_scenarios, "scenario");
-  if (r.start != start) rd.Fail(where + "start", "expected " + std::to_string(start));
-  if (r.index_in_start != index) rd.Fail(where + "index", "expected " + std::to_string(index));
-  if (!std::isfinite(r.cost)) rd.Fail(where + "cost", "expected a finite number");
+  if (r.start != start) n.Get("start").Fail("expected " + std::to_string(start));
+  if (r.index_in_start != index) n.Get("index").Fail("expected " + std::to_string(index));
+  if (!std::isfinite(r.cost)) n.Get("cost").Fail("expected a finite number");
   for (size_t i = 0; i < r.x.size(); ++i) {
     if (!(r.x[i] >= shape.lower[i] && r.x[i] <= shape.upper[i])) {
-      rd.Fail(where + "x[" + std::to_string(i) + "]",
-              FormatDouble(r.x[i]) + " outside the variable's bounds [" + FormatDouble(shape.lower[i]) + ", " +
-                  FormatDouble(shape.upper[i]) + "]");
+      n.Get("x").Element(i).Fail(FormatDouble(r.x[i]) + " outside the variable's bounds [" +
+                                 FormatDouble(shape.lower[i]) + ", " + FormatDouble(shape.upper[i]) + "]");
     }
   }
   for (size_t i = 0; i < r.scenario_costs.size(); ++i) {
-    if (!std::isfinite(r.scenario_costs[i])) {
-      rd.Fail(where + "scenario_costs[" + std::to_string(i) + "]", "expected a finite number");
-    }
+    if (!std::isfinite(r.scenario_costs[i])) n.Get("scenario_costs").Element(i).Fail("expected a finite number");
   }
   int diverged = 0;
   for (const ScenarioOutcome& o : r.outcomes) diverged += o.diverged ? 1 : 0;
   if (r.num_diverged != diverged) {
-    rd.Fail(where + "num_diverged", "expected " + std::to_string(diverged) + " (the diverged outcomes)");
+    n.Get("num_diverged").Fail("expected " + std::to_string(diverged) + " (the diverged outcomes)");
   }
   return r;
 }
@@ -186,31 +148,28 @@ std::string CheckpointChecksum(const nlohmann::json& j) {
 }
 
 TuneCheckpoint CheckpointFromJson(const nlohmann::json& j, const std::string& path) {
-  const Reader rd(path);
+  const JsonNode top(j, "", path);
   if (!j.is_object() || !j.contains("format") || j.at("format") != kCheckpointFormat) {
-    throw InputError::AtKey(path, "format", std::string("not a tuning checkpoint of this version (expected \"") +
-                                                kCheckpointFormat + "\")");
+    top.FailKey("format", std::string("not a tuning checkpoint of this version (expected \"") + kCheckpointFormat + "\")");
   }
-  const nlohmann::json& sum = rd.At(j, "checksum", "");
-  if (!sum.is_string() || sum.get<std::string>() != CheckpointChecksum(j)) {
-    rd.Fail("checksum", "does not match the contents (the file was edited or damaged); rerun without --resume");
+  const JsonNode sum = top.Get("checksum");
+  if (!sum.value().is_string() || sum.value().get<std::string>() != CheckpointChecksum(j)) {
+    sum.Fail("does not match the contents (the file was edited or damaged); rerun without --resume");
   }
   TuneCheckpoint c;
-  c.identity = rd.At(j, "identity", "");
-  const RecordShape shape = ShapeFromIdentity(c.identity, rd);
-  c.elapsed_seconds = rd.Double(rd.At(j, "elapsed_seconds", ""), "elapsed_seconds");
-  if (j.contains("initial")) {
+  c.identity = top.Get("identity").value();
+  const RecordShape shape = ShapeFromIdentity(top.Get("identity"));
+  c.elapsed_seconds = top.Get("elapsed_seconds").NumberOrNaN();
+  if (top.Has("initial")) {
     c.has_initial = true;
-    c.initial = RecordFromJson(j.at("initial"), rd, "initial.", shape, -1, 0);
+    c.initial = RecordFromJson(top.Get("initial"), shape, -1, 0);
   }
-  const nlohmann::json& starts = rd.At(j, "starts", "");
-  if (!starts.is_array()) throw InputError::AtKey(path, "starts", "expected an array");
-  for (size_t s = 0; s < starts.size(); ++s) {
-    if (!starts[s].is_array()) throw InputError::AtKey(path, "starts[" + std::to_string(s) + "]", "expected an array");
+  const JsonNode starts = top.Get("starts");
+  for (size_t s = 0; s < starts.Size(); ++s) {
+    const JsonNode start = starts.Element(s);
     std::vector<EvaluationRecord> records;
-    for (size_t k = 0; k < starts[s].size(); ++k) {
-      records.push_back(RecordFromJson(starts[s][k], rd, "starts[" + std::to_string(s) + "][" + std::to_string(k) + "].",
-                                       shape, static_cast<int>(s), static_cast<int>(k)));
+    for (size_t k = 0; k < start.Size(); ++k) {
+      records.push_back(RecordFromJson(start.Element(k), shape, static_cast<int>(s), static_cast<int>(k)));
     }
     c.starts.push_back(std::move(records));
   }

@@ -46,6 +46,9 @@ class JsonNode {
   size_t Size() const;  // refuses a non-array
   JsonNode Element(size_t i) const;
   std::vector<double> Numbers() const;  // an array of finite numbers
+  // null reads as NaN: JSON has no NaN or infinity, and nlohmann writes them as null (checkpoints keep them).
+  double NumberOrNaN() const;
+  std::vector<double> NumbersOrNaN() const;
 
   // Scalars.
   std::string String() const;
