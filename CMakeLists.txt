@@ -36,6 +36,9 @@ else()
 endif()
 option(T3TUNE_BUILD_PYTHON "Build the Python module (pybind11)" ${T3TUNE_PYTHON_DEFAULT})
 option(T3TUNE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (docs/reliability.md)" OFF)
+# libFuzzer harnesses of the readers (tests/fuzz, docs/reliability.md#fuzzing): Clang only; the library is
+# built with coverage instrumentation + ASan + UBSan. Without it the harnesses are plain corpus-replay tests.
+option(T3TUNE_FUZZ "Build the reader fuzzers (libFuzzer; needs Clang; preset 'fuzz')" OFF)
 
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -58,6 +61,12 @@ set(T3TUNE_WARNINGS -Wall -Wextra)
 
 # The library: every .cpp under src/.
 file(GLOB_RECURSE T3TUNE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+if(T3TUNE_FUZZ)
+  # The fuzz build links only the reader harnesses: the identification algorithms (the slowest sources to
+  # compile, and no reader calls them) are left out; its log reader stays.
+  list(FILTER T3TUNE_SOURCES EXCLUDE REGEX "/src/ident/")
+  list(APPEND T3TUNE_SOURCES ${PROJECT_SOURCE_DIR}/src/ident/ident_log.cpp)
+endif()
 add_library(t3tune ${T3TUNE_SOURCES})
 add_library(t3tune::t3tune ALIAS t3tune)
 target_include_directories(t3tune PUBLIC
@@ -71,10 +80,23 @@ if(T3TUNE_SANITIZE)
   target_compile_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
   target_link_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
 endif()
+if(T3TUNE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "T3TUNE_FUZZ needs Clang (cmake --preset fuzz), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage feedback for libFuzzer in the library; the fuzzer's main is linked into each harness only.
+  set(T3TUNE_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(t3tune PUBLIC ${T3TUNE_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+  target_link_options(t3tune PUBLIC ${T3TUNE_FUZZ_FLAGS})
+endif()
 # The vectorised evaluator: with errno semantics GCC turns every sqrt into a scalar call behind a check (the
 # evaluator's arguments are never negative, and nothing reads errno). Results are the same bits.
 set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
   PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+if(T3TUNE_FUZZ)
+  # Clang has no function multiversioning for x86-64-v3/v4: the portable evaluator (the #else branch).
+  set_property(SOURCE src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp APPEND PROPERTY COMPILE_OPTIONS -U__ELF__)
+endif()
 target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt SUNDIALS::cvode SUNDIALS::nvecserial muparser::muparser)
@@ -137,6 +159,8 @@ install(FILES ${PROJECT_BINARY_DIR}/t3tuneConfig.cmake ${PROJECT_BINARY_DIR}/t3t
 if(T3TUNE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(T3TUNE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(T3TUNE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

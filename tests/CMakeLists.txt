@@ -1,3 +1,5 @@
+# The reader fuzz harnesses: corpus-replay tests here, libFuzzer programs with T3TUNE_FUZZ.
+add_subdirectory(fuzz)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB T3TUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

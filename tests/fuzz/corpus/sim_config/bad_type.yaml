@@ -1,0 +1,2 @@
+scenario:
+  t_final: ten

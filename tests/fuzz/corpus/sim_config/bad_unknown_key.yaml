@@ -1,0 +1,3 @@
+scenario:
+  t_final: 1.0
+  integrater: rk4

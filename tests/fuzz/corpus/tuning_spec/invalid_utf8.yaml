@@ -1,0 +1,3 @@
+description: "bad ÿþ bytes"
+variables: [q0]
+scenarios: {list: [{name: a}]}
