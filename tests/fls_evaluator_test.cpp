@@ -11,30 +11,14 @@
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
+#include "fls_test_models.hpp"
 
 namespace t3tune {
 namespace {
 
+using namespace fls_test;
+
 // --- Independent references (every MF, every rule, std::pow; nothing shared with the evaluator). ---
-
-double Clamp(double x, const std::vector<double>& c) {
-  double lo = c[0], hi = c[0];
-  for (double v : c) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  return std::min(std::max(x, lo), hi);
-}
-
-// MF indices of rule l, last input fastest.
-std::vector<size_t> RuleIndices(const FlsModel& m, size_t l) {
-  std::vector<size_t> j(m.inputs.size());
-  for (size_t i = m.inputs.size(); i-- > 0;) {
-    j[i] = l % m.inputs[i].centres.size();
-    l /= m.inputs[i].centres.size();
-  }
-  return j;
-}
 
 // Zero-order Takagi-Sugeno with triangular MFs (half-width wu), product t-norm, weighted average.
 double TakagiSugeno(const FlsModel& m, const std::vector<double>& x) {
@@ -90,42 +74,6 @@ double SpecFormula(const FlsModel& m, const std::vector<double>& x, std::vector<
 }
 
 // --- Helpers. ---
-
-// A model with irregular (unsorted) centres, random widths wl <= wu and random consequents.
-FlsModel RandomModel(FlsType type, const std::vector<int>& mfs, std::vector<FlsSlice> slices, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  FlsModel m;
-  m.type = type;
-  m.slices = std::move(slices);
-  for (size_t i = 0; i < mfs.size(); ++i) {
-    FlsInput in;
-    in.name = "x" + std::to_string(i);
-    for (int j = 0; j < mfs[i]; ++j) {
-      in.centres.push_back(-2.0 + 4.0 * (j + 0.3 * u(*rng)) / std::max(1, mfs[i] - 1));
-      const double wu = 0.6 + 1.2 * u(*rng);
-      in.upper_widths.push_back(wu);
-      in.lower_widths.push_back(type == FlsType::kT1 ? wu : wu * (0.3 + 0.7 * u(*rng)));
-    }
-    if (mfs[i] > 2) std::swap(in.centres[0], in.centres[1]);  // centres need not be sorted
-    m.inputs.push_back(in);
-  }
-  for (int l = 0; l < m.NumRules(); ++l) {
-    m.upper_rules.push_back(-1.0 + 2.0 * u(*rng));
-    m.lower_rules.push_back(type == FlsType::kT1 ? m.upper_rules.back() : -1.0 + 2.0 * u(*rng));
-  }
-  std::string why;
-  EXPECT_TRUE(m.IsValid(&why)) << why;
-  return m;
-}
-
-std::vector<std::vector<double>> RandomPoints(int n, int count, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(-2.6, 2.6);  // includes points outside the centre range
-  std::vector<std::vector<double>> pts(static_cast<size_t>(count), std::vector<double>(static_cast<size_t>(n)));
-  for (auto& p : pts) {
-    for (double& v : p) v = u(*rng);
-  }
-  return pts;
-}
 
 const std::vector<FlsSlice> kT3Slices = {{0.2, 0.4}, {0.5, 0.7}, {0.8, 1.0}};
 

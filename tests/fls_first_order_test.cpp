@@ -11,27 +11,12 @@
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
+#include "fls_test_models.hpp"
 
 namespace t3tune {
 namespace {
 
-double Clamp(double x, const std::vector<double>& c) {
-  double lo = c[0], hi = c[0];
-  for (double v : c) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  return std::min(std::max(x, lo), hi);
-}
-
-std::vector<size_t> RuleIndices(const FlsModel& m, size_t l) {
-  std::vector<size_t> j(m.inputs.size());
-  for (size_t i = m.inputs.size(); i-- > 0;) {
-    j[i] = l % m.inputs[i].centres.size();
-    l /= m.inputs[i].centres.size();
-  }
-  return j;
-}
+using namespace fls_test;
 
 // Rule l's consequent at x: the constant, or c0 + sum_j c_j x_j of the clamped inputs.
 double RuleValue(const FlsModel& m, const std::vector<double>& rules, size_t l, const std::vector<double>& x) {
@@ -76,42 +61,6 @@ double Reference(const FlsModel& m, const std::vector<double>& x) {
   return y / total;
 }
 
-FlsModel RandomModel(FlsType type, const std::vector<int>& mfs, std::vector<FlsSlice> slices, ConsequentOrder order,
-                     std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  FlsModel m;
-  m.type = type;
-  m.slices = std::move(slices);
-  m.consequent_order = order;
-  for (size_t i = 0; i < mfs.size(); ++i) {
-    FlsInput in;
-    in.name = "x" + std::to_string(i);
-    for (int j = 0; j < mfs[i]; ++j) {
-      in.centres.push_back(-2.0 + 4.0 * (j + 0.3 * u(*rng)) / std::max(1, mfs[i] - 1));
-      const double wu = 0.6 + 1.2 * u(*rng);
-      in.upper_widths.push_back(wu);
-      in.lower_widths.push_back(type == FlsType::kT1 ? wu : wu * (0.3 + 0.7 * u(*rng)));
-    }
-    m.inputs.push_back(in);
-  }
-  for (int k = 0; k < m.NumRuleParameters(); ++k) {
-    m.upper_rules.push_back(-1.0 + 2.0 * u(*rng));
-    m.lower_rules.push_back(type == FlsType::kT1 ? m.upper_rules.back() : -1.0 + 2.0 * u(*rng));
-  }
-  std::string why;
-  EXPECT_TRUE(m.IsValid(&why)) << why;
-  return m;
-}
-
-std::vector<std::vector<double>> RandomPoints(int n, int count, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(-2.6, 2.6);  // includes points outside the centre range
-  std::vector<std::vector<double>> pts(static_cast<size_t>(count), std::vector<double>(static_cast<size_t>(n)));
-  for (auto& p : pts) {
-    for (double& v : p) v = u(*rng);
-  }
-  return pts;
-}
-
 // One input, MFs at 0 and 1 of half-width 1: at x = 0.25 the upper memberships are 0.75 and 0.25.
 FlsModel TinyModel(FlsType type) {
   FlsModel m;
@@ -149,7 +98,7 @@ TEST(FlsFirstOrder, T2GoldenValueByHand) {
 TEST(FlsFirstOrder, ZeroSlopesGiveTheConstantModelsBits) {
   std::mt19937_64 rng(21);
   for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
-    const FlsModel constant = RandomModel(type, {4, 3}, FlsModel::DefaultSlices(type), ConsequentOrder::kConstant, &rng);
+    const FlsModel constant = RandomModel(type, {4, 3}, FlsModel::DefaultSlices(type), &rng, ConsequentOrder::kConstant);
     const FlsModel ts = constant.WithFirstOrderConsequents();
     ASSERT_EQ(ts.upper_rules.size(), constant.upper_rules.size() * 3);
     const FlsLayout lc(constant), lt(ts);
@@ -177,7 +126,7 @@ TEST(FlsFirstOrder, MatchesTheReferenceForEveryTypeAndReading) {
   for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
     for (OutputReading reading : {OutputReading::kOwnLevel, OutputReading::kInverseLevel, OutputReading::kCrossWeighted}) {
       for (const std::vector<int>& mfs : {std::vector<int>{5, 4}, {3, 2, 3}, {6}}) {
-        FlsModel m = RandomModel(type, mfs, FlsModel::DefaultSlices(type), ConsequentOrder::kFirstOrder, &rng);
+        FlsModel m = RandomModel(type, mfs, FlsModel::DefaultSlices(type), &rng, ConsequentOrder::kFirstOrder);
         m.output_reading = reading;
         FlsEvaluator eval(m);
         for (const auto& x : RandomPoints(m.NumInputs(), 100, &rng)) {
@@ -192,7 +141,7 @@ TEST(FlsFirstOrder, MatchesTheReferenceForEveryTypeAndReading) {
 TEST(FlsFirstOrder, RegressorReproducesY) {
   std::mt19937_64 rng(23);
   for (FlsType type : {FlsType::kT1, FlsType::kT2, FlsType::kT3}) {
-    const FlsModel m = RandomModel(type, {4, 4}, FlsModel::DefaultSlices(type), ConsequentOrder::kFirstOrder, &rng);
+    const FlsModel m = RandomModel(type, {4, 4}, FlsModel::DefaultSlices(type), &rng, ConsequentOrder::kFirstOrder);
     FlsEvaluator eval(m);
     FlsRegressor<double> reg(eval.layout());
     ASSERT_EQ(reg.upper.size(), m.upper_rules.size());
@@ -213,8 +162,8 @@ TEST(FlsFirstOrder, RegressorReproducesY) {
 TEST(FlsFirstOrder, JetDerivativesOfTheSlopesAreTheRegressor) {
   using Jet = ceres::Jet<double, 1>;
   std::mt19937_64 rng(24);
-  const FlsModel m = RandomModel(FlsType::kT3, {3, 3}, FlsModel::DefaultSlices(FlsType::kT3),
-                                 ConsequentOrder::kFirstOrder, &rng);
+  const FlsModel m =
+      RandomModel(FlsType::kT3, {3, 3}, FlsModel::DefaultSlices(FlsType::kT3), &rng, ConsequentOrder::kFirstOrder);
   const FlsLayout layout(m);
   const FlsFlatParameters flat(m);
   FlsEvaluator eval(m);
@@ -294,7 +243,7 @@ TEST(FlsOutputReading, EveryReadingMatchesTheReferenceAndItsRegressor) {
       {{0.1, 0.3}, {0.45, 0.6}, {0.65, 0.8}, {0.9, 0.95}, {0.97, 1.0}}};
   for (OutputReading reading : {OutputReading::kOwnLevel, OutputReading::kInverseLevel, OutputReading::kCrossWeighted}) {
     for (const auto& slices : slice_sets) {
-      FlsModel m = RandomModel(FlsType::kT3, {5, 4}, slices, ConsequentOrder::kConstant, &rng);
+      FlsModel m = RandomModel(FlsType::kT3, {5, 4}, slices, &rng, ConsequentOrder::kConstant);
       m.output_reading = reading;
       FlsEvaluator eval(m);
       FlsRegressor<double> reg(eval.layout());
@@ -315,7 +264,7 @@ TEST(FlsOutputReading, EveryReadingMatchesTheReferenceAndItsRegressor) {
 TEST(FlsOutputReading, OneSliceAtOneIsTheSameUnderEveryReading) {
   std::mt19937_64 rng(26);
   for (FlsType type : {FlsType::kT1, FlsType::kT2}) {
-    FlsModel m = RandomModel(type, {5, 5}, {{1.0, 1.0}}, ConsequentOrder::kConstant, &rng);
+    FlsModel m = RandomModel(type, {5, 5}, {{1.0, 1.0}}, &rng, ConsequentOrder::kConstant);
     FlsEvaluator own(m);
     m.output_reading = OutputReading::kInverseLevel;
     FlsEvaluator inverse(m);

@@ -29,6 +29,7 @@
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "ident_test_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -138,15 +139,7 @@ IdentData SmoothSamples(int n, std::uint64_t seed) {
   return d;
 }
 
-double TruthRmse(const FlsModel& m, const IdentData& fresh) {
-  FlsEvaluator eval(m);
-  double sum = 0.0;
-  for (int k = 0; k < fresh.NumSamples(); ++k) {
-    const double e = eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
-    sum += e * e;
-  }
-  return std::sqrt(sum / fresh.NumSamples());
-}
+using ident_test::TruthRmse;
 
 // T1 with 3 MFs per input, the default options (shapes fitted by variable projection, first order with Jet
 // shape derivatives), 2000 samples; scored against F on 2000 fresh samples (another seed). Measured:

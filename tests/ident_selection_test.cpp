@@ -26,6 +26,7 @@
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "ident_test_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -39,16 +40,7 @@ IdentLog RobotLog(const char* robot, std::uint64_t seed, int experiments) {
                        std::string(robot) + " seed " + std::to_string(seed));
 }
 
-// RMSE of the model against F_true over every sample of `fresh`.
-double TruthRmse(const FlsModel& m, const IdentData& fresh) {
-  FlsEvaluator eval(m);
-  double sum = 0.0;
-  for (int k = 0; k < fresh.NumSamples(); ++k) {
-    const double e = eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
-    sum += e * e;
-  }
-  return std::sqrt(sum / fresh.NumSamples());
-}
+using ident_test::TruthRmse;
 
 SelectionOptions SmallGrid() {
   SelectionOptions o;

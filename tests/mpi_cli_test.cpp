@@ -184,7 +184,7 @@ int CheckpointEvaluations(const std::string& path) {
 
 // The two ways a rank ends a job: killed (mpirun notices) and a rollout that throws (MPI_Abort). Each runs
 // short.yaml on 3 ranks x 1 thread with a checkpoint after every evaluation, ends it mid-run, checks the job
-// failed with its checkpoint whole and nothing else written, then resumes on 2 ranks x 2 threads and expects
+// failed with its checkpoint (in DIR.partial) whole and nothing else written, then resumes on 2 ranks x 2 threads and expects
 // the bytes of an uninterrupted 1 process x 2 threads run. `end_job` gets mpirun's pid and the checkpoint's
 // path while the job runs and returns once it has ended it (or seen it end); the interrupted run's stderr is
 // returned for the caller's checks of the message.
@@ -203,7 +203,7 @@ std::string InterruptThenResumeWithAnotherLayout(const std::string& name, const 
   std::vector<std::string> argv = Mpirun(3, args);
   argv.insert(argv.begin() + 1, mpirun_env.begin(), mpirun_env.end());
   const pid_t mpirun = test::SpawnCommand(argv, cut);
-  const std::string checkpoint = cut + "/checkpoint.json";
+  const std::string checkpoint = cut + ".partial/checkpoint.json";  // staged there while the run lasts
   end_job(mpirun, checkpoint);
   const int status = test::Wait(mpirun);
   EXPECT_NE(status, 0) << "the job went on without rank 1";

@@ -98,7 +98,7 @@ TEST(SimConfig, OptionalLawsByName) {
             TrackingTarget::kHoldManifold);
   EXPECT_EQ(ParseSimConfig("", "c.yaml", "").controller.tracking_target, TrackingTarget::kZero);
   EXPECT_EQ(ErrorOf("controller: {tracking_target: manifold}"),
-            "c.yaml: controller.tracking_target: 'manifold' is not one of zero, hold_manifold");
+            "c.yaml:1: controller.tracking_target: 'manifold' is not one of zero, hold_manifold");
 }
 
 TEST(SimConfig, GainsJson) {

@@ -62,13 +62,15 @@ JsonNode JsonNode::Element(size_t i) const {
   return JsonNode((*value_)[i], path_ + "[" + std::to_string(i) + "]", *source_);
 }
 
-std::vector<double> JsonNode::Numbers() const {
+std::vector<double> JsonNode::Array(double (JsonNode::*element)() const) const {
   if (!value_->is_array()) Fail("expected an array of numbers, got " + Brief(*value_));
   std::vector<double> out;
   out.reserve(value_->size());
-  for (size_t i = 0; i < value_->size(); ++i) out.push_back(Element(i).Number());
+  for (size_t i = 0; i < value_->size(); ++i) out.push_back((Element(i).*element)());
   return out;
 }
+
+std::vector<double> JsonNode::Numbers() const { return Array(&JsonNode::Number); }
 
 double JsonNode::NumberOrNaN() const {
   if (value_->is_null()) return std::numeric_limits<double>::quiet_NaN();
@@ -76,13 +78,7 @@ double JsonNode::NumberOrNaN() const {
   return value_->get<double>();
 }
 
-std::vector<double> JsonNode::NumbersOrNaN() const {
-  if (!value_->is_array()) Fail("expected an array of numbers, got " + Brief(*value_));
-  std::vector<double> out;
-  out.reserve(value_->size());
-  for (size_t i = 0; i < value_->size(); ++i) out.push_back(Element(i).NumberOrNaN());
-  return out;
-}
+std::vector<double> JsonNode::NumbersOrNaN() const { return Array(&JsonNode::NumberOrNaN); }
 
 std::string JsonNode::String() const {
   if (!value_->is_string()) Fail("expected a string, got " + Brief(*value_));

@@ -66,6 +66,7 @@ class JsonNode {
   }
 
  private:
+  std::vector<double> Array(double (JsonNode::*element)() const) const;  // an array read element by element
   std::string ChildPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
   const nlohmann::json* value_;
