@@ -172,7 +172,7 @@ TEST(MalformedInputTest, LogFiles) {
       {"time repeated", Replace(valid, "0.02,", "0.01,"), "time"},
       {"header only", "# header only\n" + header + "\n", "rows"},
       {"three rows", header + "\n" + row + "\n0.01,0,1,0,1,0\n0.02,0,1,0,1,0\n", "rows"},
-      {"column name with escape", Replace(valid, "u2", "u2\x1b[0m"), "missing column 'u2'"},
+      {"column name with escape", Replace(valid, "u2", "u2\x1b[0m"), "column name 'u2\\x1b[0m' contains a control character"},
   };
   cases.insert(cases.end(), log_specific.begin(), log_specific.end());
   ExpectAllRefused("log", "log.csv", cases, [](const std::string& dir, const std::string& in) {
@@ -186,9 +186,9 @@ TEST(MalformedInputTest, PointsFiles) {
   const std::vector<Malformed> points_specific = {
       {"missing input column", "e1,e2\n0,1\n", "missing column 'e3'"},
       {"has y", "e1,e3,y\n0,0,0\n", "has a column 'y'"},
-      {"input named with escape", "e1,\x1b]0;title\x07\n0,0\n", "missing column 'e3'"},
+      {"input named with escape", "e1,\x1b]0;title\x07\n0,0\n", "column name '\\x1b]0;title\\x07' contains a control character"},
       {"single column", "e1\n0\n", "missing column 'e3'"},
-      {"tab separated", "e1\te3\n0\t0\n", "'0\\t0' is not a number"},
+      {"tab separated", "e1\te3\n0\t0\n", "column name 'e1\\te3' contains a control character"},
   };
   cases.insert(cases.end(), points_specific.begin(), points_specific.end());
   const std::string model = kData + "/models/valid_t1.json";

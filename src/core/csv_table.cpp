@@ -80,6 +80,9 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
         if (end != cells[c].c_str() && *end == '\0') {
           throw InputError::AtLine(source, lineno, "expected a header row of column names, got numbers");
         }
+        // What FormatCsv could not write back (control bytes, quotes, ...) is refused here too.
+        const std::string problem = CsvColumnNameProblem(cells[c]);
+        if (!problem.empty()) throw InputError::AtLine(source, lineno, "column name " + QuoteForMessage(cells[c]) + " " + problem);
       }
       t.names = cells;
       t.columns.assign(cells.size(), {});
