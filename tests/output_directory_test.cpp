@@ -228,9 +228,22 @@ std::string CommandName(const ::testing::TestParamInfo<size_t>& info) { return W
 
 INSTANTIATE_TEST_SUITE_P(Commands, EveryWritingCommand, ::testing::Range<size_t>(0, 7), CommandName);
 
-TEST_P(EveryWritingCommand, FailsAtOnceWhileAnotherRunHoldsTheDirectory) {
+// The lock is on an output directory: every command that writes one (identify writes files, not a directory).
+class EveryDirectoryWritingCommand : public EveryWritingCommand {};
+
+std::vector<size_t> DirectoryWritingCommands() {
+  std::vector<size_t> indices;
+  for (size_t k = 0; k < WritingCommands().size(); ++k) {
+    if (WritingCommands()[k].writes_directory) indices.push_back(k);
+  }
+  return indices;
+}
+
+INSTANTIATE_TEST_SUITE_P(Commands, EveryDirectoryWritingCommand, ::testing::ValuesIn(DirectoryWritingCommands()),
+                         CommandName);
+
+TEST_P(EveryDirectoryWritingCommand, FailsAtOnceWhileAnotherRunHoldsTheDirectory) {
   const WritingCommand c = command();
-  if (!c.writes_directory) GTEST_SKIP() << c.name << " writes files, not a directory: there is no directory to lock";
   const std::string root = FreshDir("locked_" + c.name), logs = FreshDir("locked_logs_" + c.name);
   const std::string dir = root + "/out";
   fs::create_directories(dir);
