@@ -36,12 +36,7 @@ std::string Substitute(std::string arg, const std::string& dir) {
   return arg;
 }
 
-std::vector<std::string> ListTree(const std::string& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) names.push_back(fs::relative(e.path(), dir).string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using testing::ListTree;
 
 void ExpectRefused(const BadCommandLine& c, const std::string& label) {
   const fs::path dir = fs::temp_directory_path() / ("t3tune_cli_arguments_" + std::to_string(::getpid())) / label;

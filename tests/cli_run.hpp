@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,15 @@ inline ProgramRun RunT3tune(const std::vector<std::string>& args, const std::str
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// Every path under `dir`, relative and sorted: what a refused command must leave unchanged.
+inline std::vector<std::string> ListTree(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) names.push_back(fs::relative(e.path(), dir).string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace t3tune::testing

@@ -213,11 +213,7 @@ TEST(FlsEvaluator, RegressorReproducesYAndTheSpecRegressor) {
     FlsRegressor<double> reg(eval.layout());
     for (const auto& x : RandomPoints(2, 100, &rng)) {
       const double y = eval.Evaluate(x.data(), &reg);
-      double dot = 0.0;
-      for (size_t l = 0; l < m.upper_rules.size(); ++l) {
-        dot += reg.upper[l] * m.upper_rules[l] + reg.lower[l] * m.lower_rules[l];
-      }
-      EXPECT_NEAR(y, dot, 1e-15);
+      EXPECT_NEAR(y, RegressorDot(reg, m), 1e-15);
       std::vector<double> xu, xl;
       SpecFormula(m, x, &xu, &xl);
       for (size_t l = 0; l < xu.size(); ++l) {

@@ -147,11 +147,7 @@ TEST(FlsFirstOrder, RegressorReproducesY) {
     ASSERT_EQ(reg.upper.size(), m.upper_rules.size());
     for (const auto& x : RandomPoints(2, 100, &rng)) {
       const double y = eval.Evaluate(x.data(), &reg);
-      double dot = 0.0;
-      for (size_t k = 0; k < m.upper_rules.size(); ++k) {
-        dot += reg.upper[k] * m.upper_rules[k] + reg.lower[k] * m.lower_rules[k];
-      }
-      EXPECT_NEAR(y, dot, 1e-14);
+      EXPECT_NEAR(y, RegressorDot(reg, m), 1e-14);
       for (size_t l = 0; l < 16; ++l) {
         EXPECT_EQ(reg.upper[3 * l + 2], reg.upper[3 * l] * Clamp(x[1], m.inputs[1].centres));
       }

@@ -71,5 +71,14 @@ inline std::vector<std::vector<double>> RandomPoints(int n, int count, std::mt19
   return pts;
 }
 
+// sum_k reg_upper[k] c_upper[k] + reg_lower[k] c_lower[k]: the output the regressor claims (y is linear in the
+// consequents).
+template <typename Regressor>
+double RegressorDot(const Regressor& reg, const FlsModel& m) {
+  double dot = 0.0;
+  for (size_t k = 0; k < m.upper_rules.size(); ++k) dot += reg.upper[k] * m.upper_rules[k] + reg.lower[k] * m.lower_rules[k];
+  return dot;
+}
+
 }  // namespace fls_test
 }  // namespace t3tune

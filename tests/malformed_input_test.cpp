@@ -38,12 +38,7 @@ fs::path Scratch(const std::string& name) {
   return dir;
 }
 
-std::vector<std::string> ListTree(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) names.push_back(fs::relative(e.path(), dir).string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using testing::ListTree;
 
 // Writes each input as DIR/<input_name>, runs `command(DIR, input path)` and checks the contract. `keep` lists
 // files the test put in DIR besides the input.
