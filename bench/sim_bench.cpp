@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -145,27 +146,34 @@ int main(int argc, char** argv) {
       {"built-in case_study", CaseStudyPlant()},
       {"expression (same F, d)", std::make_shared<ExpressionPlant>("z1 + z2^2 + z3", "sin(0.1*_pi*t)")},
       {"model (T3, 5 x 5 MFs)", std::make_shared<ModelPlant>(model, "bench")}};
-  // With the case-study reference the plant is evaluated twice per RHS call (at z and at zd: zd3 is the plant's
-  // own response); with a path reference (a lane change) once.
+  // With the case-study reference F is needed at z and at zd (zd3 is the plant's own response); the workspace
+  // records F(zd) on a scenario's first rollout (its reference tape) and the timed rollouts read it, as every
+  // rollout of a tuning run after the first does. The "live" rows evaluate F(zd) on every rollout (the first
+  // rollout of a scenario). With a path reference (a lane change) F is needed at z only.
   const std::pair<const char*, ReferencePtr> references[] = {
       {"case-study reference", CaseStudyReferencePtr()},
       {"lane-change reference", std::make_shared<LaneChangePath>(1.0, 1.0, 1.0, 5.0, 0.0, 0.0)}};
   for (const auto& [ref_name, reference] : references) {
   std::printf("  plant kinds, %s (RK4):   s/rollout   vs built-in   allocs/step   status\n", ref_name);
   double builtin_time = 0.0;
+  for (bool live : {false, true}) {
+  if (live && !reference->FollowsPlant()) continue;
   for (const auto& [name, plant] : plants) {
     Scenario s;
     s.plant = plant;
     s.reference = reference;
     RolloutWorkspace ws(config);
-    Simulate(config, s, &ws);  // warm-up: clones the plant for this workspace
+    ws.use_reference_tape = !live;
+    Simulate(config, s, &ws);  // warm-up: clones the plant for this workspace (and records the tape)
     const double t = MinTime(repeats, [&] { Simulate(config, s, &ws); });
     const long before = g_allocations.load();
     const RolloutResult r = Simulate(config, s, &ws);
     const long allocations = g_allocations.load() - before;  // a diverged run allocates its reason once
     if (builtin_time == 0.0) builtin_time = t;
-    std::printf("  %-28s %10.5f %12.2fx %12.4f   %s\n", name, t, t / builtin_time,
+    const std::string label = std::string(name) + (live ? ", F(zd) live" : "");
+    std::printf("  %-34s %10.5f %12.2fx %12.4f   %s\n", label.c_str(), t, t / builtin_time,
                 static_cast<double>(allocations) / s.NumSteps(), RolloutStatusToString(r.status));
+  }
   }
   }
   return 0;

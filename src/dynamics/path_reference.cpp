@@ -50,8 +50,6 @@ void PathReference::Kinematics(double t, const double*, double* zd, double* ud) 
   ud[1] = r.ud[1];
 }
 
-ReferenceSample PathReference::Sample(double t, const double*, const UnknownDynamics&) const { return SampleAt(t); }
-
 double PathReference::FindSingularity(double t_final, double step) const {
   const long n = static_cast<long>(std::ceil(t_final / step));
   for (long k = 0; k <= n; ++k) {

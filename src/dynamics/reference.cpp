@@ -2,14 +2,14 @@
 
 namespace t3tune {
 
-ReferenceSample CaseStudyReference::Sample(double t, const double* s, const UnknownDynamics& plant) const {
+ReferenceSample CaseStudyReference::SampleGiven(double t, const double* s, double f_zd) const {
   ReferenceSample r;
   Kinematics(t, s, r.zd, r.ud);
   r.ud_dot[0] = -5.0 * r.ud[0];
   r.ud_dot[1] = -2.0 * r.ud[1];
   r.zd_dot[0] = r.ud[0];
   r.zd_dot[1] = r.ud[1];
-  StateDerivative(t, s, r.zd, r.ud, plant.F(r.zd, t, r.ud), &r.zd_dot[2]);
+  StateDerivative(t, s, r.zd, r.ud, f_zd, &r.zd_dot[2]);
   return r;
 }
 

@@ -1,10 +1,12 @@
 #include "t3tune/sim/rollout.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include "cvode_stepper.hpp"
+#include "reference_tape.hpp"
 #include "t3tune/sim/error_dynamics.hpp"
 #include "t3tune/sim/noise.hpp"
 #include "t3tune/sim/rk4.hpp"
@@ -12,13 +14,21 @@
 namespace t3tune {
 namespace {
 
-// The held-input right-hand side shared by both integrators.
+// The held-input right-hand side shared by both integrators; with a reference tape (RK4 only) F(zd) of
+// evaluation j is read from it.
 struct HeldRhs {
   const ErrorDynamics* dynamics;
   double u[2];
   double w;
   long evaluations;
+  ReferenceTape* tape;
   void operator()(double t, const double* x, double* dx) {
+    if (tape != nullptr) {
+      const double f_zd = tape->AtStage(evaluations);
+      ++evaluations;
+      dynamics->Evaluate(t, x, u, w, &f_zd, dx);
+      return;
+    }
     ++evaluations;
     (*dynamics)(t, x, u, w, dx);
   }
@@ -77,6 +87,19 @@ const UnknownDynamics& LoopWorkspace::PlantFor(const Scenario& scenario) {
   return *plant_;
 }
 
+ReferenceTape* LoopWorkspace::TapeFor(const Scenario& scenario, const UnknownDynamics& plant) {
+  if (!use_reference_tape || !ReferenceTape::Applies(scenario)) return nullptr;
+  for (size_t i = 0; i < tapes_.size(); ++i) {
+    if (tapes_[i]->Matches(scenario)) {
+      std::rotate(tapes_.begin() + static_cast<long>(i), tapes_.begin() + static_cast<long>(i) + 1, tapes_.end());
+      return tapes_.back().get();
+    }
+  }
+  if (tapes_.size() == kMaxTapes) tapes_.erase(tapes_.begin());
+  tapes_.push_back(std::make_unique<ReferenceTape>(scenario, plant));
+  return tapes_.back().get();
+}
+
 RolloutWorkspace::RolloutWorkspace(const ControllerConfig& config) : state(config), controller(config) {}
 
 RolloutWorkspace::~RolloutWorkspace() = default;
@@ -95,6 +118,8 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
   if (!scenario.IsValid(&why)) throw std::invalid_argument(why);
   controller->Reset();
   const UnknownDynamics& plant = ws->PlantFor(scenario);
+  ReferenceTape* tape = ws->TapeFor(scenario, plant);
+  if (tape != nullptr) tape->ResetCounts();
   plant.ResetStatistics();
   const ReferenceTrajectory& reference = *scenario.reference;
   const RobotChart& chart = reference.Chart();
@@ -117,7 +142,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
   double x[kMaxLoopStateSize];
   const std::array<double, 3> e0 = scenario.InitialError();
   dynamics.InitialState(e0.data(), x);
-  HeldRhs rhs{&dynamics, {0.0, 0.0}, 0.0, 0};
+  HeldRhs rhs{&dynamics, {0.0, 0.0}, 0.0, 0, tape};
   const int n = scenario.NumSteps();
   const int substeps = scenario.SubstepsPerSample();
   const double h = scenario.ts / substeps;
@@ -143,7 +168,9 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
     }
     ControllerInput in;
     in.t = t;
-    in.ref = reference.Sample(t, x + 3, plant);
+    // F(zd) at t_k, for the reference sample and for the truth below (one evaluation each, as counted).
+    const double f_zd_sample = tape != nullptr ? tape->AtSample(k) : reference.PlantAtReference(t, x + 3, plant);
+    in.ref = reference.SampleGiven(t, x + 3, f_zd_sample);
     double z[3];
     for (int i = 0; i < 3; ++i) z[i] = in.ref.zd[i] + x[i];
     if (check_chart && !chart.InDomain(z)) {
@@ -158,7 +185,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
     }
     double u_applied[2];
     dynamics.Applied(x, rhs.u, u_applied);
-    const double f_zd = dynamics.PlantAtReference(t, in.ref.zd, in.ref.ud);
+    const double f_zd = tape != nullptr ? tape->AtSample(k) : dynamics.PlantAtReference(t, in.ref.zd, in.ref.ud);
     const double truth = dynamics.Delta(t, in.ref.zd, x, u_applied, f_zd) + dynamics.Disturbance(t, in.ref.zd, x);
     if (!std::isfinite(truth)) {
       fail(t, Format("non-finite plant value F + d at t = %.6g", t));
@@ -200,6 +227,7 @@ RolloutResult Simulate(Controller* controller, const Scenario& scenario, LoopWor
   if (!result.diverged()) result.diverged_time = scenario.t_final;
   result.metrics = acc.Finish();
   result.rhs_evaluations = rhs.evaluations;
+  if (tape != nullptr) plant.CountEvaluations(tape->used(), tape->outside_used());
   result.model_extrapolation = plant.ExtrapolationFraction();
   return result;
 }

@@ -27,6 +27,10 @@ class ModelPlant final : public UnknownDynamics {
   nlohmann::json Describe() const override;
   double ExtrapolationFraction() const override;
   void ResetStatistics() const override { calls_ = clamped_ = 0; }
+  void CountEvaluations(long calls, long outside) const override {
+    calls_ += calls;
+    clamped_ += outside;
+  }
 
   const FlsModel& model() const { return *model_; }
 

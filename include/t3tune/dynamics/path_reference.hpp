@@ -42,7 +42,7 @@ class PathReference : public ReferenceTrajectory {
   virtual double Heading(double t, const PathPoint& p) const;
 
   void Kinematics(double t, const double* s, double* zd, double* ud) const override;
-  ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const override;
+  ReferenceSample SampleGiven(double t, const double*, double) const override { return SampleAt(t); }
   const RobotChart& Chart() const override { return *chart_; }
   void SetChart(const RobotChart& chart) { chart_ = &chart; }
 

@@ -41,6 +41,9 @@ class UnknownDynamics {
   // defined on (a model plant's training range, where its inputs are clamped); < 0: not applicable.
   virtual double ExtrapolationFraction() const { return -1.0; }
   virtual void ResetStatistics() const {}
+  // Counts `calls` evaluations made for this plant elsewhere, `outside` of them outside its region, into the
+  // statistics (the simulator's recorded F along the reference stands in for evaluations it did not repeat).
+  virtual void CountEvaluations(long /*calls*/, long /*outside*/) const {}
 };
 
 // The shared, immutable description a Scenario holds; the simulator clones it per thread.

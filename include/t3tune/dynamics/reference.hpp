@@ -30,8 +30,20 @@ class ReferenceTrajectory {
 
   // zd and ud at t, given the reference's integrated states s (what the simulator's right-hand side needs).
   virtual void Kinematics(double t, const double* s, double* zd, double* ud) const = 0;
-  // The whole sample at t (what the controller receives).
-  virtual ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const = 0;
+  // The whole sample at t (what the controller receives), given f_zd = F(zd, t) under ud when FollowsPlant()
+  // (else 0; the caller evaluates it, or takes it from the rollout's cache of the reference, sim/rollout.cpp).
+  virtual ReferenceSample SampleGiven(double t, const double* s, double f_zd) const = 0;
+  // The same, evaluating F of `plant` at zd.
+  ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const {
+    return SampleGiven(t, s, PlantAtReference(t, s, plant));
+  }
+  // F(zd, t) under ud when FollowsPlant(), else 0.
+  double PlantAtReference(double t, const double* s, const UnknownDynamics& plant) const {
+    if (!FollowsPlant()) return 0.0;
+    double zd[3], ud[2];
+    Kinematics(t, s, zd, ud);
+    return plant.F(zd, t, ud);
+  }
 
   virtual int NumStates() const { return 0; }  // <= kMaxReferenceStates
   virtual void InitialStates(double*) const {}
@@ -69,7 +81,7 @@ class CaseStudyReference final : public ReferenceTrajectory {
     zd[1] = Z2d(t);
     zd[2] = s[0];
   }
-  ReferenceSample Sample(double t, const double* s, const UnknownDynamics& plant) const override;
+  ReferenceSample SampleGiven(double t, const double* s, double f_zd) const override;
   int NumStates() const override { return 1; }
   void InitialStates(double* s) const override { s[0] = 0.0; }
   void StateDerivative(double, const double*, const double* zd, const double* ud, double f_zd,

@@ -58,6 +58,11 @@ class ErrorDynamics {
   }
 
   void operator()(double t, const double* x, const double* u_cmd, double w, double* dx) const {
+    Evaluate(t, x, u_cmd, w, nullptr, dx);
+  }
+  // The same with F(zd, t) supplied by the caller when it knows it (the rollout's reference tape), else nullptr.
+  void Evaluate(double t, const double* x, const double* u_cmd, double w, const double* f_zd_given,
+                double* dx) const {
     double zd[3], ud[2];
     reference_->Kinematics(t, x + 3, zd, ud);
     double u[2];
@@ -65,7 +70,7 @@ class ErrorDynamics {
     const double z2 = zd[1] + x[1];
     dx[0] = u[0] - ud[0];
     dx[1] = u[1] - ud[1];
-    const double f_zd = PlantAtReference(t, zd, ud);
+    const double f_zd = f_zd_given != nullptr ? *f_zd_given : PlantAtReference(t, zd, ud);
     dx[2] = Delta(t, zd, x, u, f_zd) + Disturbance(t, zd, x) + w + z2 * (u[0] - ud[0]) + x[1] * ud[0];
     if (num_reference_states_ > 0) reference_->StateDerivative(t, x + 3, zd, ud, f_zd, dx + 3);
     if (lag_) {

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "t3tune/core/cancel.hpp"
 #include "t3tune/core/enum_names.hpp"
@@ -49,7 +50,8 @@ struct RolloutResult {
   bool diverged() const { return status == RolloutStatus::kDiverged; }
 };
 
-class CvodeStepper;  // src/sim/cvode_stepper.hpp
+class CvodeStepper;   // src/sim/cvode_stepper.hpp
+class ReferenceTape;  // src/sim/reference_tape.hpp
 
 // What one thread reuses across rollouts: its copy of the scenario's plant and the CVODE stepper.
 class LoopWorkspace {
@@ -61,6 +63,12 @@ class LoopWorkspace {
 
   // This thread's copy of the scenario's plant, cloned when the scenario's plant changes.
   const UnknownDynamics& PlantFor(const Scenario& scenario);
+  // For a reference that follows the plant (the case study) under RK4: F(zd) recorded on the first rollout of a
+  // scenario and read back by the next ones (the same bits, the same model_extrapolation; the last
+  // kMaxTapes scenarios are kept). False: F(zd) is evaluated live on every rollout.
+  bool use_reference_tape = true;
+  static constexpr size_t kMaxTapes = 8;
+  ReferenceTape* TapeFor(const Scenario& scenario, const UnknownDynamics& plant);
   std::unique_ptr<CvodeStepper> cvode;  // created on first CVODE rollout
   // Set by the caller to stop a long rollout: polled once per control period, Simulate then throws Cancelled
   // (core/cancel.hpp). Null: never.
@@ -69,6 +77,7 @@ class LoopWorkspace {
  private:
   PlantPtr source_;  // held, so that its address cannot be reused by another plant while cached
   std::unique_ptr<UnknownDynamics> plant_;
+  std::vector<std::unique_ptr<ReferenceTape>> tapes_;  // most recently used last
 };
 
 // The workspace of the project's controller given by its config (the tuner's rollouts: no copy of the config).
