@@ -12,7 +12,10 @@
 #include "t3tune/dynamics/expression_plant.hpp"
 #include "t3tune/dynamics/model_plant.hpp"
 #include "t3tune/dynamics/path_reference.hpp"
+#include "t3tune/ident/dataset_generator.hpp"
+#include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/identify.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/sim/rollout.hpp"
 
@@ -148,6 +151,55 @@ TEST(ModelPlant, CaseStudyLeavesTheLoggedRegion) {
   EXPECT_GT(ratio, 0.55) << rm.metrics.tracking_rmse;
   EXPECT_LT(ratio, 0.80) << rm.metrics.tracking_rmse;
   EXPECT_GT(rm.model_extrapolation, 0.5);
+}
+
+// The intent of "a model identified from a log reproduces the true closed loop", where a log can cover the
+// loop: a robot with F = 0.5 z2^2 - 0.3 tanh(z3) (d = 0) tracking a lane change (along it z2 = tan(theta) stays in
+// [0, 0.5] and z3 = y in [0.14, 0.87]). A noise-free log of short open-loop experiments over |z| < ~1.5 (what
+// generate-log writes), a first-order T1 model on (z2, z3) with 4 x 4 MFs identified from it, and that model as
+// the plant of the default controller's closed loop: no input outside the model's range, F within 0.01 RMS
+// along the true closed loop, and the tracking RMSE within 5 % of the formula plant's (measured: 0.3652 vs
+// 0.3777). The tracking error of a path is driven by F itself, so it moves with the model's error: constant
+// consequents with 5 x 5 MFs (F error 0.031 RMS) give 0.345, 9 % low.
+TEST(ModelPlant, IdentifiedModelReproducesTheClosedLoopTheLogCovers) {
+  DatasetOptions g;
+  g.measurement_noise_variance = 0.0;
+  g.seed = 7;
+  RobotDynamics robot;
+  robot.F = [](const double* z) { return 0.5 * z[1] * z[1] - 0.3 * std::tanh(z[2]); };
+  robot.d = [](double) { return 0.0; };
+  const IdentLog log = ParseIdentLog(FormatCsv(GenerateDataset(g, robot)), "lane robot log");
+  IdentifyOptions o;
+  o.type = FlsType::kT1;
+  o.inputs = {"z2", "z3"};
+  o.mfs = {4, 4};
+  o.consequents = ConsequentOrder::kFirstOrder;
+  IdentifySummary summary;
+  const FlsModel model = Identify(log, o, &summary);
+  const ControllerConfig config = MakeControllerConfig(ControllerPreset::kDefault);
+  RolloutWorkspace ws(config);
+  Scenario truth;
+  truth.plant = std::make_shared<ExpressionPlant>("0.5*z2^2 - 0.3*tanh(z3)", "0");
+  truth.reference = std::make_shared<LaneChangePath>(1.0, 1.0, 1.0, 5.0, 0.0, 0.0);
+  truth.initial_error[0] = 0.2;
+  truth.initial_error[2] = 0.3;
+  Scenario identified = truth;
+  identified.plant = std::make_shared<ModelPlant>(model, "lane_robot.json");
+  Trajectory path;
+  const RolloutResult rt = Simulate(config, truth, &ws, &path);
+  const RolloutResult rm = Simulate(config, identified, &ws);
+  ASSERT_FALSE(rt.diverged()) << rt.reason;
+  ASSERT_FALSE(rm.diverged()) << rm.reason;
+  double squared = 0.0;
+  const double u[2] = {0.0, 0.0};
+  for (const TrajectoryRow& row : path.rows) {
+    const double error = identified.plant->F(row.z, row.t, u) - truth.plant->F(row.z, row.t, u);
+    squared += error * error;
+  }
+  EXPECT_LT(std::sqrt(squared / static_cast<double>(path.rows.size())), 0.01);
+  EXPECT_EQ(rm.model_extrapolation, 0.0);
+  EXPECT_NEAR(rm.metrics.tracking_rmse / rt.metrics.tracking_rmse, 1.0, 0.05)
+      << rm.metrics.tracking_rmse << " vs " << rt.metrics.tracking_rmse;
 }
 
 // A controller of one's own through the interface: constant inputs, with a first-order actuator lag, on the
