@@ -79,6 +79,12 @@ if(T3TUNE_SANITIZE)
   set(T3TUNE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
   target_link_options(t3tune PUBLIC ${T3TUNE_SANITIZER_FLAGS})
+  # Under ASan Eigen stops assuming malloc is 16-byte aligned and allocates with its own offset header, while
+  # the uninstrumented libceres allocates with plain malloc: an Eigen matrix made in libceres and freed in our
+  # inlined code (ceres::GradientChecker) is a false heap-buffer-overflow. Malloc is 16-byte aligned on x86-64
+  # glibc and under ASan (Eigen asserts it in this build). Defined for every file, not one: Eigen's
+  # aligned_malloc is an inline function, and two definitions of it in one program would be an ODR violation.
+  target_compile_definitions(t3tune PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(T3TUNE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

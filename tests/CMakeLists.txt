@@ -14,14 +14,6 @@ if(T3TUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
   # The MPI tests (mpi_*_test.cpp) start the program under this mpirun; without it they are skipped.
   target_compile_definitions(t3tune_tests PRIVATE T3TUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-if(T3TUNE_SANITIZE)
-  # ceres::GradientChecker allocates Eigen matrices inside the uninstrumented libceres and frees them in this
-  # file's inlined code. Under ASan Eigen stops assuming malloc is 16-byte aligned and expects its own
-  # offset-stashing allocator on both sides, so the free reads a header that was never written (a false
-  # heap-buffer-overflow). Declaring malloc aligned (true on x86-64 glibc) makes both sides agree; only this
-  # file needs it.
-  set_source_files_properties(ident_gradient_test.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
 gtest_discover_tests(t3tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The exported package works for a consumer: install into a scratch prefix, build tests/install_consumer, run it.
