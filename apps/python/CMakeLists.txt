@@ -27,6 +27,14 @@ if(T3TUNE_BUILD_TESTS)
   # tests/python (pytest) against the built module and program; bench/ and examples/ scripts on small inputs.
   set(T3TUNE_PYTHON_TEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "T3TUNE_BINARY=$<TARGET_FILE:t3tune_app>"
     "T3TUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  set(T3TUNE_PYTHON_PRELOAD "")
+  if(T3TUNE_SANITIZE)
+    # The interpreter is not instrumented: the ASan runtime must be loaded before anything else, so the
+    # instrumented module can be imported (docs/reliability.md). Only for the Python tests' own processes.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE T3TUNE_PYTHON_PRELOAD OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND T3TUNE_PYTHON_TEST_ENV "LD_PRELOAD=${T3TUNE_PYTHON_PRELOAD}")
+  endif()
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -41,7 +49,7 @@ if(T3TUNE_BUILD_TESTS)
     ENVIRONMENT "${T3TUNE_PYTHON_TEST_ENV}" TIMEOUT 900)
   add_test(NAME python_install
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_work
-            -DSITE_DIR=${T3TUNE_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
+            -DSITE_DIR=${T3TUNE_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE} -DPRELOAD=${T3TUNE_PYTHON_PRELOAD}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
   set_tests_properties(python_install PROPERTIES TIMEOUT 300)
   add_dependencies(t3tune_python t3tune_app)

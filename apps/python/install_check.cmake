@@ -8,7 +8,7 @@ if(rc)
 endif()
 set(site ${WORK_DIR}/prefix/${SITE_DIR})
 execute_process(
-  COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON}
+  COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} LD_PRELOAD=${PRELOAD} ${PYTHON}
           -c "import os, t3tune; assert os.path.dirname(t3tune.__file__) == '${site}', t3tune.__file__; assert os.path.exists(os.path.join('${site}', 't3tune.pyi')); print(t3tune.Model.grid('t3', ['e1'], [(-1.0, 1.0)], [3]))"
   WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc)
 if(rc)
