@@ -35,7 +35,14 @@ std::string Read(const std::string& path) { return ReadFileToString(path); }
 // mpirun as CI runs it: as root, more ranks than the 2 cores.
 std::vector<std::string> Mpirun(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> argv = {T3TUNE_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
-                                   std::to_string(ranks), T3TUNE_BINARY};
+                                   std::to_string(ranks)};
+#ifdef __SANITIZE_ADDRESS__
+  // Open MPI's libraries have no frame pointers: only the slow unwinder reaches the frames through which
+  // tests/sanitizer/lsan.supp suppresses their leaks at exit (the ranks only; docs/reliability.md).
+  const char* lsan = std::getenv("LSAN_OPTIONS");
+  argv.insert(argv.end(), {"-x", std::string("LSAN_OPTIONS=") + (lsan ? lsan : "") + ":fast_unwind_on_malloc=0"});
+#endif
+  argv.push_back(T3TUNE_BINARY);
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;
 }
