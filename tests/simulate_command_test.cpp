@@ -81,16 +81,35 @@ const char* kBoundedScenario = "scenario:\n  plant: {kind: expression, F: \"0\"}
 
 // simulate streams trajectory.csv: at T = 1000 s (10^6 steps of 1 ms, about 240 MB of CSV) the program's peak
 // resident memory stays under 50 MB; the in-memory trajectory and its CSV text took hundreds of MB.
-TEST(SimulateCommand, ThousandSecondsStreamUnderFiftyMegabytes) {
-  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "long");
-  WriteFileAtomic(dir + "/long.yaml", std::string(kBoundedScenario) + "  t_final: 1000\n");
+// Runs `simulate` of the bounded scenario for T_FINAL seconds into DIR/out; its peak resident memory in MB.
+double SimulatePeakMegabytes(const std::string& dir, const std::string& t_final) {
+  WriteFileAtomic(dir + "/long.yaml", std::string(kBoundedScenario) + "  t_final: " + t_final + "\n");
   const pid_t pid = test::Spawn({"simulate", "--config", dir + "/long.yaml", "--out", dir + "/out"}, dir);
   int status = 0;
   struct rusage usage {};
-  ASSERT_EQ(::wait4(pid, &status, 0, &usage), pid);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileToString(dir + "/stderr.txt");
-  const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  EXPECT_EQ(::wait4(pid, &status, 0, &usage), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileToString(dir + "/stderr.txt");
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+TEST(SimulateCommand, ThousandSecondsStreamUnderFiftyMegabytes) {
+  const std::string dir = test::FreshDir("t3tune_simulate_command_test", "long");
+#ifdef __SANITIZE_ADDRESS__
+  // ASan's shadow memory and allocator have a footprint of their own, and its quarantine keeps up to 256 MB
+  // of freed blocks: the absolute bound says nothing there. The sanitizer build checks what the bound stands
+  // for, memory independent of T (the in-memory trajectory alone was hundreds of MB at 1000 s): with the
+  // quarantine off for the child, 1000 s peaks within 10 MB of 10 s.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string saved = asan ? asan : "";
+  ::setenv("ASAN_OPTIONS", (saved + ":quarantine_size_mb=0").c_str(), 1);
+  const double short_peak_mb = SimulatePeakMegabytes(dir, "10");
+  const double peak_mb = SimulatePeakMegabytes(dir, "1000");
+  ::setenv("ASAN_OPTIONS", saved.c_str(), 1);
+  EXPECT_LT(peak_mb, short_peak_mb + 10.0) << "10 s: " << short_peak_mb << " MB";
+#else
+  const double peak_mb = SimulatePeakMegabytes(dir, "1000");
   EXPECT_LT(peak_mb, 50.0);
+#endif
   EXPECT_EQ(ReadJsonFile(dir + "/out/summary.json").at("diverged"), false);
   // Every grid point 0, 1 ms, ..., 1000 s is a row (counted without loading the file).
   std::ifstream in(dir + "/out/trajectory.csv");
