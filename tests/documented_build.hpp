@@ -2,8 +2,9 @@
 //
 // They are the bits of the build that produced them: Release (-O3) with the avx512 evaluator backend (the
 // development and CI machines have AVX-512). Another build rounds differently: GCC contracts a * b + c into an
-// FMA only from -O2 on (its widening-multiply pass), so Debug's -Og and the sanitizer build's -O1 give other
-// last bits, and the backends round log / exp / pow differently (include/t3tune/fuzzy/evaluator_backend.hpp).
+// FMA only from -O2 on (its widening-multiply pass), so the Debug-type builds' -Og (presets debug and
+// sanitize, the latter run by CI) give other last bits, and the backends round log / exp / pow differently
+// (include/t3tune/fuzzy/evaluator_backend.hpp).
 // A closed loop with a switching control amplifies the last bits to the 4th printed digit and flips runs at
 // the edge of divergence. Tests assert the printed digits only in the documented build, and in every build
 // what holds whatever the last bits (the documented 95 % intervals, outcomes away from the divergence bound).
