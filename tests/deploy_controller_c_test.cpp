@@ -123,6 +123,37 @@ std::vector<Variant> Variants() {
     c.SetEstimatorModel(WithConsequents(c.estimator.model, 7, 3.0));
     v.push_back({"random_gains", c});
   }
+  {
+    ControllerConfig c = MakeControllerConfig(ControllerPreset::kHoldManifold);  // tracking_target hold_manifold
+    c.SetEstimatorModel(WithConsequents(c.estimator.model, 11, 1.0));
+    v.push_back({"hold_manifold", c});
+  }
+  {
+    // The optional laws together: the hold_manifold preset with the compensator normalised by its input gain
+    // (sigma1 = e3 on u1: divided by z2, guarded at uc_gain_guard).
+    ControllerConfig c = MakeControllerConfig(ControllerPreset::kHoldManifold);
+    c.compensator_normalised = true;
+    c.SetEstimatorModel(WithConsequents(c.estimator.model, 9, 1.0));
+    v.push_back({"hold_manifold_normalised", c});
+  }
+  {
+    // Both optional laws with the compensator on u2 coupled into u1 (gain c2 + c1 + c3 z2) and the zeta' term,
+    // and a hold model whose gradient is 0 (no target) unless u1d moves it.
+    ControllerConfig c = MakeControllerConfig(ControllerPreset::kDefault);
+    c.tracking_target = TrackingTarget::kHoldManifold;
+    c.compensator_normalised = true;
+    c.compensator_channel = CompensatorChannel::kU2;
+    c.couple_u1 = true;
+    c.compensator_zeta = true;
+    c.gains.Set("c1", 0.5);
+    c.gains.Set("c2", 1.0);
+    c.gains.Set("hold_j1", 0.0);
+    c.gains.Set("hold_j2", 0.0);
+    c.gains.Set("hold_j3", 0.0);
+    c.gains.Set("hold_max", 0.3);
+    c.SetEstimatorModel(WithConsequents(c.estimator.model, 10, 1.0));
+    v.push_back({"hold_u2_normalised_zeta", c});
+  }
   return v;
 }
 
@@ -148,6 +179,8 @@ double CompareOutputs(const ControllerOutput& c, const ControllerOutput& lib, st
     check("u_c", c.u_c[i], lib.u_c[i]);
   }
   for (int i = 0; i < 3; ++i) check("e", c.e[i], lib.e[i]);
+  for (int i = 0; i < 3; ++i) check("e_target", c.e_target[i], lib.e_target[i]);
+  check("uc_gain", c.uc_gain, lib.uc_gain);
   check("fhat", c.fhat, lib.fhat);
   check("sigma1", c.sigma1, lib.sigma1);
   check("sigma1_dot", c.sigma1_dot, lib.sigma1_dot);
@@ -167,6 +200,7 @@ double CompareStates(const ControllerState& c, const ControllerState& lib, std::
   check("sigma1_dot", c.sigma1_dot, lib.sigma1_dot);
   check("zeta_prev", c.zeta_prev, lib.zeta_prev);
   check("e3_hat", c.e3_hat, lib.e3_hat);
+  check("hold_offset", c.hold_offset, lib.hold_offset);
   check("u_prev[0]", c.u_prev[0], lib.u_prev[0]);
   check("u_prev[1]", c.u_prev[1], lib.u_prev[1]);
   if (bad->empty() && c.started != lib.started) *bad = "state.started";
@@ -215,6 +249,7 @@ class RandomCase {
     s.sigma1_dot = Magnitude();
     s.zeta_prev = Magnitude();
     s.e3_hat = Magnitude();
+    s.hold_offset = Magnitude();
     s.u_prev[0] = 12.0 * Sym();
     s.u_prev[1] = 12.0 * Sym();
     s.started = unit_(rng_) < 0.8;
@@ -386,54 +421,78 @@ TEST(DeployControllerC, ClosedLoopRunsOfTheCaseStudyAgreeAtEveryStep) {
   }
 }
 
-TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastBits) {
-  // The paper's literal composition is unstable (docs/definitions.md#controller, problem (a); the run ends with a non-finite
-  // input at t = 2.32 s), so any difference in the last bits grows until it shows. The FLS of the two sides
-  // differ in their last bits (docs/deploy.md); how soon that shows depends on which bits, so the yardstick is
-  // the loop itself: the library against a second library controller whose FLS consequents are moved up by
-  // 1 ulp before every step (ulp-level noise in the FLS output, as between the two implementations). The
-  // generated code must stay within 1e-12 of the library at least half as long as that
-  // (and every step before), i.e. it differs from the library no more than ulp-level noise would.
-  const Variant& v = FindVariant("paper");
-  double t_ulp = -1.0;
+// For a loop that amplifies any difference in the last bits until it shows, the yardstick is the loop itself:
+// the library against a second library controller whose FLS consequents are moved up by 1 ulp before every
+// step (ulp-level noise in the FLS output, as between the two implementations; the FLS of the two sides differ
+// in their last bits, docs/deploy.md). The generated code must stay within 1e-12 of the library at least half as
+// long as that (and every step before), i.e. it differs from the library no more than ulp-level noise would.
+struct UlpYardstick {
+  double t_ulp = -1.0;   // when 1-ulp noise parts the library from itself (> 1e-12); -1: never
+  double t_part = -1.0;  // when the generated code parts from the library; -1: never
+  double worst = 0.0;    // largest difference over t <= t_ulp / 2
+  int steps = 0;
+};
+
+UlpYardstick CompareAgainstUlpNoise(const Variant& v, const LoopOptions& o) {
+  UlpYardstick y;
   {
     ControllerState a(v.config), b(v.config);
     ControllerWorkspace wa(v.config), wb(v.config);
-    RunLoop(v.config, {}, [&](const ControllerInput& in, const double*) {
+    RunLoop(v.config, o, [&](const ControllerInput& in, const double*) {
       const ControllerOutput out_a = Step(v.config, in, &a, &wa);
       for (double& w : b.wbar) w = std::nextafter(w, HUGE_VAL);
       const ControllerOutput out_b = Step(v.config, in, &b, &wb);
       std::string bad;
       CompareOutputs(out_b, out_a, &bad);
       CompareStates(b, a, &bad);
-      if (!bad.empty() && t_ulp < 0.0) t_ulp = in.t;
+      if (!bad.empty() && y.t_ulp < 0.0) y.t_ulp = in.t;
       return out_a;
     });
   }
-  ASSERT_GT(t_ulp, 0.0);  // the instability does amplify ulp noise within the run
+  if (y.t_ulp < 0.0) return y;
   Compiled& c = CompiledVariant(v);
   ControllerState state(v.config);
   ControllerWorkspace ws(v.config);
   c.lib->Init();
-  double worst = 0.0, t_part = -1.0;
-  const double t_hold = 0.5 * t_ulp;
-  const int steps = RunLoop(v.config, {}, [&](const ControllerInput& in, const double*) {
+  const double t_hold = 0.5 * y.t_ulp;
+  y.steps = RunLoop(v.config, o, [&](const ControllerInput& in, const double*) {
     const ControllerOutput lib = Step(v.config, in, &state, &ws);
     const ControllerOutput gen = c.lib->Step(in);
     std::string bad;
     const double diff = std::max(CompareOutputs(gen, lib, &bad), CompareStates(c.lib->GetState(), state, &bad));
     if (in.t <= t_hold) {
-      worst = std::max(worst, diff);
+      y.worst = std::max(y.worst, diff);
       EXPECT_TRUE(bad.empty()) << "t = " << in.t << ": " << bad;
     }
-    if (!bad.empty() && t_part < 0.0) t_part = in.t;
+    if (!bad.empty() && y.t_part < 0.0) y.t_part = in.t;
     return lib;
   });
-  EXPECT_GT(steps, 2000);
-  EXPECT_LT(steps, 10001);  // the preset diverges, as the simulator reports
-  std::printf("[ paper   ] 1-ulp consequent noise parts the library from itself (> 1e-12) at t = %.3f s; the "
-              "generated code: max diff %.3g over t <= %.3f s, > 1e-12 from t = %.3f s; diverged after %d steps\n",
-              t_ulp, worst, t_hold, t_part, steps);
+  std::printf("[ ulp     ] %s: 1-ulp consequent noise parts the library from itself (> 1e-12) at t = %.3f s; the "
+              "generated code: max diff %.3g over t <= %.3f s, > 1e-12 from t = %.3f s; %d steps\n",
+              v.name.c_str(), y.t_ulp, y.worst, t_hold, y.t_part, y.steps);
+  return y;
+}
+
+TEST(DeployControllerC, PaperPresetAgreesUntilItsOwnInstabilityAmplifiesTheLastBits) {
+  // The paper's literal composition is unstable (docs/definitions.md#controller, problem (a); the run ends with a
+  // non-finite input at t = 2.32 s), so any difference in the last bits grows until it shows.
+  const UlpYardstick y = CompareAgainstUlpNoise(FindVariant("paper"), {});
+  ASSERT_GT(y.t_ulp, 0.0);  // the instability does amplify ulp noise within the run
+  EXPECT_GT(y.steps, 2000);
+  EXPECT_LT(y.steps, 10001);  // the preset diverges, as the simulator reports
+}
+
+TEST(DeployControllerC, HoldManifoldLawsAgreeAsLongAsUlpNoiseWould) {
+  // The hold_manifold preset, with and without the normalised compensator (u_c = uc / z2): their closed loops
+  // part the library from itself under 1-ulp noise within the run (0.36-0.5 s; asserted), so they are held to
+  // the paper preset's yardstick rather than to every step of ClosedLoopRunsOfTheCaseStudyAgreeAtEveryStep.
+  for (const char* name : {"hold_manifold", "hold_manifold_normalised"}) {
+    SCOPED_TRACE(name);
+    const UlpYardstick y = CompareAgainstUlpNoise(FindVariant(name), {});
+    ASSERT_GT(y.t_ulp, 0.0);
+    EXPECT_LT(y.t_ulp, 1.0);
+    EXPECT_EQ(y.steps, 10001);  // no divergence: the whole 10 s run
+  }
 }
 
 TEST(DeployControllerC, GeneratedControllerDrivingItsOwnPlantTracksTheLibraryRun) {

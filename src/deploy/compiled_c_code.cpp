@@ -69,6 +69,7 @@ void t3tune_adapter_set_state(const double* s, int started, const double* wbar, 
   adapter_state.e3_hat = (t3tune_adapter_real)s[4];
   adapter_state.u_prev[0] = (t3tune_adapter_real)s[5];
   adapter_state.u_prev[1] = (t3tune_adapter_real)s[6];
+  adapter_state.hold_offset = (t3tune_adapter_real)s[7];
   adapter_state.started = started;
   for (l = 0; l < @P@_NUM_RULES; ++l) {
     adapter_state.wbar[l] = (t3tune_adapter_real)wbar[l];
@@ -85,6 +86,7 @@ void t3tune_adapter_get_state(double* s, int* started, double* wbar, double* wlo
   s[4] = adapter_state.e3_hat;
   s[5] = adapter_state.u_prev[0];
   s[6] = adapter_state.u_prev[1];
+  s[7] = adapter_state.hold_offset;
   *started = adapter_state.started;
   for (l = 0; l < @P@_NUM_RULES; ++l) {
     wbar[l] = adapter_state.wbar[l];
@@ -119,6 +121,8 @@ int t3tune_adapter_step(double t, const double* z, const double* r, double* out,
   out[12] = o.sigma1;
   out[13] = o.sigma1_dot;
   out[14] = o.kappa;
+  for (i = 0; i < 3; ++i) out[15 + i] = o.e_target[i];
+  out[18] = o.uc_gain;
   *saturated = o.saturated;
   return status;
 }
@@ -222,7 +226,8 @@ void CompiledCCode::SetState(const ControllerState& s) {
     throw std::invalid_argument("CompiledCCode::SetState: expected " + std::to_string(num_rules_) +
                                 " consequents, got " + std::to_string(s.wbar.size()));
   }
-  const double scalars[7] = {s.uc, s.sigma1_prev, s.sigma1_dot, s.zeta_prev, s.e3_hat, s.u_prev[0], s.u_prev[1]};
+  const double scalars[8] = {s.uc,     s.sigma1_prev, s.sigma1_dot, s.zeta_prev,
+                             s.e3_hat, s.u_prev[0],   s.u_prev[1],  s.hold_offset};
   fn_->set_state(scalars, s.started ? 1 : 0, s.wbar.data(), s.wlow.data());
 }
 
@@ -231,7 +236,7 @@ ControllerState CompiledCCode::GetState() const {
   ControllerState s;
   s.wbar.resize(static_cast<size_t>(num_rules_));
   s.wlow.resize(static_cast<size_t>(num_rules_));
-  double scalars[7];
+  double scalars[8];
   int started = 0;
   fn_->get_state(scalars, &started, s.wbar.data(), s.wlow.data());
   s.uc = scalars[0];
@@ -241,6 +246,7 @@ ControllerState CompiledCCode::GetState() const {
   s.e3_hat = scalars[4];
   s.u_prev[0] = scalars[5];
   s.u_prev[1] = scalars[6];
+  s.hold_offset = scalars[7];
   s.started = started != 0;
   return s;
 }
@@ -250,7 +256,7 @@ ControllerOutput CompiledCCode::Step(const ControllerInput& in) {
   const ReferenceSample& r = in.ref;
   const double ref[10] = {r.zd[0],     r.zd[1],     r.zd[2], r.zd_dot[0], r.zd_dot[1],
                           r.zd_dot[2], r.ud[0],     r.ud[1], r.ud_dot[0], r.ud_dot[1]};
-  double o[15];
+  double o[19];
   int saturated = 0;
   last_status_ = fn_->step(in.t, in.z, ref, o, &saturated);
   ControllerOutput out;
@@ -265,6 +271,8 @@ ControllerOutput CompiledCCode::Step(const ControllerInput& in) {
   out.sigma1 = o[12];
   out.sigma1_dot = o[13];
   out.kappa = o[14];
+  for (int i = 0; i < 3; ++i) out.e_target[i] = o[15 + i];
+  out.uc_gain = o[18];
   out.saturated = saturated != 0;
   return out;
 }

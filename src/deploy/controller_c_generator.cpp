@@ -65,6 +65,7 @@ typedef struct {
   @P@_real sigma1_dot;  /* filter state */
   @P@_real zeta_prev;
   @P@_real e3_hat;      /* observer of e3 */
+  @P@_real hold_offset; /* filtered offset h0 of the hold-manifold target */
   @P@_real u_prev[2];   /* inputs currently applied */
   @P@_real wbar[@P@_NUM_RULES]; /* adapted consequents (upper, lower) */
   @P@_real wlow[@P@_NUM_RULES];
@@ -84,6 +85,8 @@ typedef struct {
   @P@_real u_op[2]; /* optimal part */
   @P@_real u_c[2];  /* compensator part */
   @P@_real e[3];    /* measured error z - zd */
+  @P@_real e_target[3]; /* the target e* (0 unless tracking_target = hold_manifold) */
+  @P@_real uc_gain; /* what the compensator integrator was divided by (1 unless normalised) */
   @P@_real fhat;    /* the estimate of F(z) - F(zd) + d */
   @P@_real sigma1, sigma1_dot, kappa;
   int saturated;   /* some channel was clipped */
@@ -146,6 +149,9 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
               std::string("adaptation_signal = ") + AdaptationSignalToString(c.adaptation_signal));
   s += Switch("ADAPT_TRACKING_ERROR", c.adaptation_signal == AdaptationSignal::kTrackingError,
               std::string("adaptation_signal = ") + AdaptationSignalToString(c.adaptation_signal));
+  s += Switch("COMPENSATOR_NORMALISED", c.compensator_normalised, "compensator_normalised");
+  s += Switch("TARGET_HOLD", c.tracking_target == TrackingTarget::kHoldManifold,
+              std::string("tracking_target = ") + TrackingTargetToString(c.tracking_target));
   s += Switch("TARGET_PLANT", c.estimator_target == EstimatorTarget::kPlant,
               std::string("estimator_target = ") + EstimatorTargetToString(c.estimator_target));
   s += "/* Initial consequents of the estimator (adapted online in @P@_state). */\n";
@@ -171,10 +177,6 @@ CCode GenerateControllerC(const ControllerConfig& config, const CCodeOptions& op
     throw std::invalid_argument(
         "GenerateControllerC: an estimator with first-order consequents is not supported by the controller's C code "
         "(export the model alone with GenerateFlsC)");
-  }
-  if (config.compensator_normalised || config.tracking_target != TrackingTarget::kZero) {
-    throw InputError("GenerateControllerC: compensator_normalised and tracking_target hold_manifold are not in the "
-                     "C export yet");
   }
   const CEmitter e(options);
   // The numbers Step reads (estimator.flat) in the structure it uses (estimator.layout).

@@ -45,7 +45,7 @@ void @P@_init(@P@_state* st) {
   const @P@_real* g = @P@_gains;
   int l;
   st->uc = @P@_CFG_COMPENSATOR_U1 ? g[@P@_G_UC1_INIT] : g[@P@_G_UC2_INIT];
-  st->sigma1_prev = st->sigma1_dot = st->zeta_prev = st->e3_hat = @P@_C(0.0);
+  st->sigma1_prev = st->sigma1_dot = st->zeta_prev = st->e3_hat = st->hold_offset = @P@_C(0.0);
   st->u_prev[0] = st->u_prev[1] = @P@_C(0.0);
   st->started = 0;
   st->have_input = 0;
@@ -66,12 +66,14 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
   const @P@_real ts = @P@_TS;
   @P@_output out;
   @P@_real e1, e2, e3, z2, u1d, u2d, c1, c2, c3, sigma1, delta_hat, sigma1_dot, pe1, pe2, pe3, delta, r_sm;
-  @P@_real pred_error;
+  @P@_real pred_error, es[3], s1, s2, s3, gain_uc, divide_by, uc_applied;
   int comp_u1, clipped[2], i;
   (void)t; /* the law is time-invariant given the reference; t is part of the interface */
 
   for (i = 0; i < 2; ++i) out.u[i] = out.u_ff[i] = out.u_op[i] = out.u_c[i] = @P@_C(0.0);
   out.fhat = out.sigma1 = out.sigma1_dot = out.kappa = @P@_C(0.0);
+  out.e_target[0] = out.e_target[1] = out.e_target[2] = @P@_C(0.0);
+  out.uc_gain = @P@_C(1.0);
   out.saturated = 0;
 
   /* A non-finite input never reaches the state: the step runs on the last finite sample (measurement and
@@ -120,6 +122,32 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
   }
   out.fhat = delta_hat;
 
+  /* Target e*: with hold_manifold, the minimum-norm zero of the linear drift model h(e) = h0 + j . e, h0 read
+     at the measured e and first-order filtered (time constant hold_tau; it starts at its first reading),
+     e* = -h0 j / |j|^2 with |e*| <= hold_max. The law acts on s = e - e*. */
+  es[0] = es[1] = es[2] = @P@_C(0.0);
+  if (@P@_CFG_TARGET_HOLD) {
+    const @P@_real j1 = g[@P@_G_HOLD_J1], j2 = g[@P@_G_HOLD_J2] + u1d, j3 = g[@P@_G_HOLD_J3];
+    const @P@_real jj = j1 * j1 + j2 * j2 + j3 * j3;
+    const @P@_real h0 = delta_hat + e2 * u1d - (j1 * e1 + j2 * e2 + j3 * e3);
+    if (st->started) {
+      st->hold_offset += ts / (g[@P@_G_HOLD_TAU] + ts) * (h0 - st->hold_offset);
+    } else {
+      st->hold_offset = h0;
+    }
+    if (jj > @P@_C(0.0)) {
+      const @P@_real limit = g[@P@_G_HOLD_MAX] / @P@_SQRT(jj);
+      const @P@_real k = @P@_clamp(-st->hold_offset / jj, -limit, limit);
+      es[0] = k * j1;
+      es[1] = k * j2;
+      es[2] = k * j3;
+    }
+  }
+  for (i = 0; i < 3; ++i) out.e_target[i] = es[i];
+  s1 = e1 - es[0];
+  s2 = e2 - es[1];
+  s3 = e3 - es[2];
+
   /* sigma1' from measured signals: filtered difference, or the error dynamics with Delta_hat and the inputs
      currently applied (at the first sample u = ud). */
   sigma1_dot = st->sigma1_dot;
@@ -135,9 +163,9 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
   {
     const @P@_real l11 = g[@P@_G_L11], l21 = g[@P@_G_L21], l22 = g[@P@_G_L22];
     const @P@_real l31 = g[@P@_G_L31], l32 = g[@P@_G_L32], l33 = g[@P@_G_L33];
-    const @P@_real y1 = l11 * e1 + l21 * e2 + l31 * e3;
-    const @P@_real y2 = l22 * e2 + l32 * e3;
-    const @P@_real y3 = l33 * e3;
+    const @P@_real y1 = l11 * s1 + l21 * s2 + l31 * s3;
+    const @P@_real y2 = l22 * s2 + l32 * s3;
+    const @P@_real y3 = l33 * s3;
     pe1 = l11 * y1;
     pe2 = l21 * y1 + l22 * y2;
     pe3 = l31 * y1 + l32 * y2 + l33 * y3;
@@ -148,7 +176,7 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
     const @P@_real b2 = @P@_CFG_OPTIMAL_BOTH ? pe2 : @P@_C(0.0);
     const @P@_real bb = b1 * b1 + b2 * b2;
     if (bb > @P@_C(0.0)) {
-      const @P@_real q = g[@P@_G_Q0] * (e1 * e1 + e2 * e2 + e3 * e3);
+      const @P@_real q = g[@P@_G_Q0] * (s1 * s1 + s2 * s2 + s3 * s3);
       const @P@_real r = @P@_SQRT(a * a + q * bb);
       const @P@_real denom = bb + g[@P@_G_B_REG];
       @P@_real coef = @P@_C(0.0);
@@ -162,11 +190,21 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
     }
   }
 
-  /* Compensator output (its integrator is advanced below, after saturation is known). */
+  /* Compensator output (its integrator is advanced below, after saturation is known). Its input gain
+     gain_uc = d sigma1' / d u_c; normalised, u_c = uc / gain_uc (|gain_uc| kept >= uc_gain_guard, sign kept,
+     + at 0). */
   comp_u1 = @P@_CFG_COMPENSATOR_U1;
+  gain_uc = comp_u1 ? c1 + c3 * z2 : c2 + (@P@_CFG_COUPLE_U1 ? c1 + c3 * z2 : @P@_C(0.0));
+  divide_by = @P@_C(1.0);
+  if (@P@_CFG_COMPENSATOR_NORMALISED) {
+    const @P@_real guard = g[@P@_G_UC_GAIN_GUARD];
+    divide_by = @P@_FABS(gain_uc) >= guard ? gain_uc : (gain_uc < @P@_C(0.0) ? -guard : guard);
+  }
+  out.uc_gain = divide_by;
+  uc_applied = st->uc / divide_by;
   if (@P@_CFG_COMPENSATOR) {
-    out.u_c[comp_u1 ? 0 : 1] = st->uc;
-    if (!comp_u1 && @P@_CFG_COUPLE_U1) out.u_c[0] = st->uc;
+    out.u_c[comp_u1 ? 0 : 1] = uc_applied;
+    if (!comp_u1 && @P@_CFG_COUPLE_U1) out.u_c[0] = uc_applied;
   }
   if (@P@_CFG_FEEDFORWARD) {
     out.u_ff[0] = u1d;
@@ -187,18 +225,19 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
   /* Integral terminal sliding mode, paper (54), forward Euler over Ts. */
   delta = g[@P@_G_DELTA];
   r_sm = g[@P@_G_S_OVER_M];
-  out.kappa = sigma1 + delta * @P@_sig_pow(sigma1_dot, r_sm);
+  out.kappa = sigma1 - (c1 * es[0] + c2 * es[1] + c3 * es[2]) + delta * @P@_sig_pow(sigma1_dot, r_sm);
   if (@P@_CFG_COMPENSATOR) {
     const @P@_real sgn = @P@_clamp(out.kappa / g[@P@_G_SGN_WIDTH], @P@_C(-1.0), @P@_C(1.0));
     @P@_real duc = -ts * (g[@P@_G_ETA] * sgn + g[@P@_G_EPS] * out.kappa +
                           @P@_sig_pow(sigma1_dot, @P@_C(2.0) - r_sm) / (delta * r_sm));
-    const @P@_real gain_uc = comp_u1 ? c1 + c3 * z2 : c2 + (@P@_CFG_COUPLE_U1 ? c1 + c3 * z2 : @P@_C(0.0));
-    const @P@_real zeta = sigma1_dot - gain_uc * st->uc;
+    const @P@_real zeta = sigma1_dot - gain_uc * uc_applied;
     const int ch = comp_u1 ? 0 : 1;
+    @P@_real du;
     int outward;
     if (@P@_CFG_COMPENSATOR_ZETA && st->started) duc -= zeta - st->zeta_prev;
     st->zeta_prev = zeta;
-    outward = (out.u[ch] > @P@_C(0.0) && duc > @P@_C(0.0)) || (out.u[ch] < @P@_C(0.0) && duc < @P@_C(0.0));
+    du = duc / divide_by; /* the change of the applied u_c */
+    outward = (out.u[ch] > @P@_C(0.0) && du > @P@_C(0.0)) || (out.u[ch] < @P@_C(0.0) && du < @P@_C(0.0));
     if (!(@P@_CFG_ANTI_WINDUP && clipped[ch] && outward)) st->uc += duc;
   }
 
