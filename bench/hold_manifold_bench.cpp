@@ -1,21 +1,32 @@
-// A small design experiment for the controller's tracking target (docs/controller.md, "The hold-manifold law"):
-// the case study with the given controller settings at measurement noise intensities r in {0, 1e-6, 1e-4}
-// unit^2 s (1e-4 is the paper's largest "variance" 0.1 read per sample at Ts = 1 ms), beside the best oracle at
-// the same noise. Prints tracking RMSE [0, 10] s, total variation of u and the saturated share.
-// Usage: hold_manifold_bench [preset=default] [target=hold_manifold] [normalised=1] [GAIN=VALUE ...] [seeds=N]
-#include <cmath>
+// The controller's tracking target under measurement noise (docs/controller.md, "The hold-manifold law"): the
+// case study with the given controller at measurement noise intensities r in {0, 1e-6, 1e-4} unit^2 s (1e-4 is
+// the paper's largest "variance" 0.1 read per sample at Ts = 1 ms) over `seeds` distinct noise seeds, beside the
+// best oracle at the same noise (workflows/noise_evaluation.hpp): mean tracking RMSE [0, 10] s, total variation
+// of u, their per-seed ratios to the oracle, each with a 95 % interval.
+// Usage: hold_manifold_bench [preset=default] [target=hold_manifold] [normalised=1] [tuned=tuned.json]
+//                            [spec=tuning/hold_manifold.yaml] [GAIN=VALUE ...] [seeds=N] [threads=N]
+// `spec=` first tunes with that spec (its own budget and seed, on `threads` threads) and evaluates its best point;
+// `tuned=` applies a tuned file's gains.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "t3tune/control/controller_interface.hpp"
-#include "t3tune/sim/rollout.hpp"
-#include "workflows/oracle_benchmark.hpp"
+#include "t3tune/io/sim_config.hpp"
+#include "t3tune/tune/rollout_problem.hpp"
+#include "t3tune/tune/tuner.hpp"
+#include "t3tune/tune/tuning_spec.hpp"
+#include "workflows/noise_evaluation.hpp"
 
 int main(int argc, char** argv) {
   using namespace t3tune;
   ControllerConfig config = MakeControllerConfig(ControllerPreset::kDefault);
-  int seeds = 1;
+  int seeds = 20, threads = 2;
+  std::string spec_path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const size_t eq = arg.find('=');
@@ -38,32 +49,37 @@ int main(int argc, char** argv) {
       config.compensator_zeta = value == "1";
     } else if (key == "seeds") {
       seeds = std::atoi(value.c_str());
+    } else if (key == "threads") {
+      threads = std::atoi(value.c_str());
+    } else if (key == "spec") {
+      spec_path = value;
+    } else if (key == "tuned") {
+      std::ifstream in(value);
+      if (!in) {
+        std::fprintf(stderr, "%s: cannot open\n", value.c_str());
+        return 2;
+      }
+      ApplyGainsJson(nlohmann::json::parse(in), value, &config.gains);
     } else {
       config.gains.Set(key, std::atof(value.c_str()));
     }
   }
-  std::printf("| r [unit^2 s] | law: tracking RMSE | TV of u | saturated | oracle: tracking RMSE | TV of u |\n");
-  std::printf("|---|---|---|---|---|---|\n");
-  for (double r : {0.0, 1e-6, 1e-4}) {
-    double law_rmse = 0, law_tv = 0, law_sat = 0, or_rmse = 0, or_tv = 0;
-    int diverged = 0;
-    for (int k = 0; k < seeds; ++k) {
-      Scenario s;
-      s.measurement_noise_variance = r / s.ts;
-      s.measurement_seed = 2 + 7 * static_cast<std::uint64_t>(k);
-      FuzzySmcController c(config);
-      LoopWorkspace ws;
-      const RolloutResult res = Simulate(&c, s, &ws);
-      diverged += res.diverged() ? 1 : 0;
-      law_rmse += res.metrics.tracking_rmse / seeds;
-      law_tv += res.metrics.total_variation / seeds;
-      law_sat += res.metrics.saturated_fraction / seeds;
-      const OracleResult o = RunOracle(s, BestOracleOptions());
-      or_rmse += o.metrics.tracking_rmse / seeds;
-      or_tv += o.metrics.total_variation / seeds;
+  if (!spec_path.empty()) {
+    TuningSpec spec = ReadTuningSpec(spec_path);
+    spec.options.num_threads = threads;
+    const auto start = std::chrono::steady_clock::now();
+    RolloutProblem problem(spec);
+    TuneSummary tune;
+    Tune(spec.options, &problem, &tune);
+    config = problem.ControllerAt(tune.best.x, 0);
+    std::printf("tuned %s: %d evaluations, cost %.4f -> %.4f, %.1f s\n", spec_path.c_str(), tune.evaluations,
+                tune.initial_cost(), tune.best_cost(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    for (size_t i = 0; i < spec.variables.size(); ++i) {
+      std::printf("  %s = %.17g\n", spec.variables[i].variable.name.c_str(), tune.best.x[i]);
     }
-    std::printf("| %g | %.4f%s | %.1f | %.1f %% | %.4f | %.1f |\n", r, law_rmse, diverged ? " (diverged)" : "", law_tv,
-                100 * law_sat, or_rmse, or_tv);
   }
+  const NoiseEvaluation e = EvaluateMeasurementNoise({{"law", config}}, {0.0, 1e-6, 1e-4}, seeds, threads);
+  std::printf("%d seeds per row, mean +- 95 %% half-width\n%s", seeds, e.FormatTable().c_str());
   return 0;
 }

@@ -1,6 +1,6 @@
 // The optional laws of the controller (docs/controller.md): the compensator normalised by its input gain, the
-// hold-manifold target, the stated Lyapunov property along trajectories, and the hold_manifold preset's closed
-// loop against the oracle benchmark.
+// hold-manifold target and the stated Lyapunov property along trajectories (the hold_manifold preset's closed
+// loop against the oracle benchmark, under measurement noise: hold_manifold_noise_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,6 @@
 #include "t3tune/dynamics/builtin_plant.hpp"
 #include "t3tune/sim/rollout.hpp"
 #include "t3tune/sim/trajectory.hpp"
-#include "workflows/oracle_benchmark.hpp"
 
 namespace t3tune {
 namespace {
@@ -138,64 +137,6 @@ TEST(LyapunovProperty, VDecreasesAlongTrajectoriesWhereTheArgumentClaimsIt) {
   // 863 steps are claimed; the others are near e = 0 where |b|^2 < b_reg and a > 0 (no claim) or V < 1e-10.
   EXPECT_GT(claimed, 800);
   std::printf("V decreasing on %d claimed steps; %d steps outside the region\n", claimed, outside);
-}
-
-// The hold_manifold preset on the case study (no noise, and measurement noise of intensity r = 1e-6 and 1e-4
-// unit^2 s, the last the paper's largest "variance" 0.1 read per sample at Ts = 1 ms) against the best oracle
-// at the same noise: tracking RMSE within 10 % of the oracle's, total variation of u within 3x. The measured
-// values (docs/controller.md) are asserted to 0.005 / 2 %.
-TEST(HoldManifoldPreset, WithinTenPercentOfTheOracleWithoutChattering) {
-  struct Case {
-    double r, rmse, tv, saturated, oracle_rmse, oracle_tv, default_rmse;
-  };
-  for (const Case& k : {Case{0.0, 0.7042, 26.9, 0.033, 0.7892, 19.9, 1.0057},
-                        Case{1e-6, 0.6987, 17465.3, 0.037, 0.7628, 42629.2, 1.0155},
-                        Case{1e-4, 0.7832, 110032.7, 0.84, 0.7749, 109336.4, 1.1732}}) {
-    SCOPED_TRACE(k.r);
-    Scenario s;
-    s.measurement_noise_variance = k.r / s.ts;
-    FuzzySmcController c(MakeControllerConfig(ControllerPreset::kHoldManifold));
-    LoopWorkspace ws;
-    const RolloutResult law = Simulate(&c, s, &ws);
-    const OracleResult oracle = RunOracle(s, BestOracleOptions());
-    ASSERT_FALSE(law.diverged());
-    EXPECT_NEAR(law.metrics.tracking_rmse, k.rmse, 0.005);
-    EXPECT_NEAR(law.metrics.total_variation, k.tv, 0.02 * k.tv);
-    EXPECT_NEAR(law.metrics.saturated_fraction, k.saturated, 0.005);
-    EXPECT_NEAR(oracle.metrics.tracking_rmse, k.oracle_rmse, 0.005);
-    EXPECT_NEAR(oracle.metrics.total_variation, k.oracle_tv, 0.02 * k.oracle_tv);
-    FuzzySmcController d(MakeControllerConfig(ControllerPreset::kDefault));
-    EXPECT_NEAR(Simulate(&d, s, &ws).metrics.tracking_rmse, k.default_rmse, 0.005);
-    EXPECT_LE(law.metrics.tracking_rmse, 1.1 * oracle.metrics.tracking_rmse);
-    EXPECT_LE(law.metrics.total_variation, 3.0 * oracle.metrics.total_variation);
-  }
-}
-
-// The gains `t3tune tune --spec tuning/hold_manifold.yaml` finds (60 evaluations; its best point, copied from
-// tuned.json) re-simulated: within 10 % of the oracle without noise and at r = 1e-6, not at r = 1e-4
-// (docs/results.md): the tuning objective prices energy and was tuned without measurement noise.
-TEST(HoldManifoldPreset, TunedGainsAsDocumented) {
-  ControllerConfig c = MakeControllerConfig(ControllerPreset::kHoldManifold);
-  c.gains.Set("l11", 1.8915456997844322);
-  c.gains.Set("l22", 0.8228332294553574);
-  c.gains.Set("l33", 7.358492026232214);
-  c.gains.Set("q0", 113.66800597706019);
-  c.gains.Set("hold_tau", 0.17953189314004042);
-  c.gains.Set("hold_max", 0.59041537693016);
-  c.gains.Set("hold_j1", 0.9622500468681485);
-  c.gains.Set("hold_j2", 0.007860697842164477);
-  c.gains.Set("hold_j3", 1.022032224456817);
-  const double r[3] = {0.0, 1e-6, 1e-4}, rmse[3] = {0.7802, 0.7739, 1.0057}, tv[3] = {28.8, 18882.8, 106654.4};
-  for (int k = 0; k < 3; ++k) {
-    SCOPED_TRACE(r[k]);
-    Scenario s;
-    s.measurement_noise_variance = r[k] / s.ts;
-    FuzzySmcController controller(c);
-    LoopWorkspace ws;
-    const RolloutResult res = Simulate(&controller, s, &ws);
-    EXPECT_NEAR(res.metrics.tracking_rmse, rmse[k], 0.005);
-    EXPECT_NEAR(res.metrics.total_variation, tv[k], 0.02 * tv[k]);
-  }
 }
 
 }  // namespace
