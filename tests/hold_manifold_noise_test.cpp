@@ -105,5 +105,26 @@ TEST(HoldManifoldNoise, TunerFromTheSpecReachesTheTarget) {
   EXPECT_GT(e.rows[2].controllers[1].rmse_mean.mean, 1.1 * e.rows[2].oracle.rmse_mean.mean);
 }
 
+// The default's design choice of the model sigma1' (docs/controller.md, reason (iv)): under measurement noise of
+// per-sample variance 0.05 (r = 5e-5 unit^2 s), the filtered difference of the measured sigma1 against the model
+// sigma1' and against the compensator off, 20 seeds.
+TEST(HoldManifoldNoise, DefaultsModelSigmaDotUnderNoiseOverTwentySeeds) {
+  ControllerConfig model = MakeControllerConfig(ControllerPreset::kDefault);
+  ControllerConfig filtered = model, off = model;
+  filtered.sigma_dot_source = SigmaDotSource::kFiltered;
+  off.parts.compensator = false;
+  const NoiseEvaluation e =
+      EvaluateMeasurementNoise({{"model", model}, {"filtered", filtered}, {"off", off}}, {5e-5}, 20, 2);
+  std::printf("%s", e.FormatTable().c_str());
+  const NoiseRow& row = e.rows[0];
+  // The model sigma1' is better than the filtered one, the compensator off better still (intervals apart).
+  EXPECT_LT(row.controllers[0].rmse_mean.upper(), row.controllers[1].rmse_mean.lower());
+  EXPECT_LT(row.controllers[2].rmse_mean.upper(), row.controllers[0].rmse_mean.lower());
+  const std::string not_documented = testing::WhyNotTheDocumentedBuild();
+  ExpectDocumented(row.controllers[0], {1.0929, 82596.1}, not_documented);
+  ExpectDocumented(row.controllers[1], {2.3686, 84223.6}, not_documented);
+  ExpectDocumented(row.controllers[2], {1.0502, 81526.2}, not_documented);
+}
+
 }  // namespace
 }  // namespace t3tune
