@@ -23,6 +23,7 @@ const std::vector<double> kIntensities = {0.0, 1e-6, 1e-4};  // [unit^2 s]
 
 struct DocumentedCell {
   double rmse, tv;
+  double rmse_ratio_upper = -1.0, tv_ratio_upper = -1.0;  // upper ends of the ratios' intervals; < 0: not stated
 };
 
 void ExpectTargetMet(const NoiseRow& row, const NoiseCell& c) {
@@ -36,6 +37,8 @@ void ExpectDocumented(const NoiseCell& c, const DocumentedCell& d, const std::st
   if (!not_documented.empty()) return;
   EXPECT_NEAR(c.rmse_mean.mean, d.rmse, 0.0005);
   EXPECT_NEAR(c.tv_mean.mean, d.tv, 0.005 * d.tv);
+  if (d.rmse_ratio_upper >= 0.0) EXPECT_NEAR(c.rmse_ratio.upper(), d.rmse_ratio_upper, 0.0015);
+  if (d.tv_ratio_upper >= 0.0) EXPECT_NEAR(c.tv_ratio.upper(), d.tv_ratio_upper, 0.015);
 }
 
 // The preset (hand-chosen gains) and the default preset, 20 seeds per intensity.
@@ -47,9 +50,9 @@ TEST(HoldManifoldNoise, PresetWithinTenPercentOfTheOracleOverTwentySeeds) {
   std::printf("%s", e.FormatTable().c_str());
   const std::string not_documented = testing::WhyNotTheDocumentedBuild();
   // Documented (docs/controller.md): hold_manifold, default, oracle per intensity.
-  const DocumentedCell doc[3][3] = {{{0.7042, 26.9}, {1.0057, 26.4}, {0.7892, 19.9}},
-                                    {{0.6981, 17351.1}, {1.0152, 30259.5}, {0.7622, 41494.2}},
-                                    {{0.7692, 109167.9}, {1.1567, 101895.0}, {0.7674, 108085.9}}};
+  const DocumentedCell doc[3][3] = {{{0.7042, 26.9, 0.892, 1.35}, {1.0057, 26.4}, {0.7892, 19.9}},
+                                    {{0.6981, 17351.1, 0.919, 0.42}, {1.0152, 30259.5}, {0.7622, 41494.2}},
+                                    {{0.7692, 109167.9, 1.014, 1.01}, {1.1567, 101895.0}, {0.7674, 108085.9}}};
   ASSERT_EQ(e.rows.size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE(e.rows[i].intensity);
@@ -83,7 +86,8 @@ TEST(HoldManifoldNoise, TunerFromTheSpecReachesTheTarget) {
   const NoiseEvaluation e = EvaluateMeasurementNoise({{"tuned", tuned}, {"start", start}}, kIntensities, 10, 2);
   std::printf("%s", e.FormatTable().c_str());
   const std::string not_documented = testing::WhyNotTheDocumentedBuild();
-  const DocumentedCell doc[3] = {{0.6904, 38.8}, {0.6883, 6197.1}, {0.7089, 120501.6}};
+  const DocumentedCell doc[3] = {{0.6904, 38.8, 0.875, 1.95}, {0.6883, 6197.1, 0.909, 0.15},
+                                 {0.7089, 120501.6, 0.961, 1.12}};
   for (size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE(e.rows[i].intensity);
     ExpectTargetMet(e.rows[i], e.rows[i].controllers[0]);
