@@ -8,10 +8,12 @@
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "workflows/run_plots.hpp"
 #include "workflows/figure.hpp"
 #include "workflows/table2_experiment.hpp"
+#include "workflows/table2_sensitivity.hpp"
 
 namespace t3tune::app {
 namespace {
@@ -31,7 +33,39 @@ struct CompareOptions {
   std::vector<double> process = Table2Options().process_intensities;
   std::vector<double> measurement = Table2Options().measurement_intensities;
   bool plot = true;
+  bool sensitivity = false;                  // repeat the experiment per sensitivity cell
+  std::vector<std::string> sensitivity_cells;  // empty: all
 };
+
+// --sensitivity: the same experiment per sensitivity cell (the cells' logs are generated: --log is not used).
+void RunCompareSensitivity(const CompareOptions& o, const Table2Options& base) {
+  Table2SensitivityOptions s;
+  s.base = base;
+  s.log_seed = o.log_seed;
+  s.cells = o.sensitivity_cells;
+  std::string why;
+  if (!o.log_path.empty()) throw InputError("--sensitivity: the cells' logs are generated; drop --log");
+  if (!s.IsValid(&why)) throw InputError("compare --sensitivity: " + why);
+  OutputDirectory out(o.out_dir, "--out");
+  std::fprintf(stderr, "t3tune compare --sensitivity: %zu cells x %zu intensities x %d seeds ...\n",
+               s.cells.empty() ? Table2SensitivityCellNames().size() : s.cells.size(),
+               base.process_intensities.size() + base.measurement_intensities.size(), base.seeds);
+  const Table2Sensitivity r = RunTable2Sensitivity(s);
+  const std::string table = r.FormatTable();
+  std::printf("Table 2 per sensitivity cell (%s preset, T = %g s, common gains, each type identified from the cell's "
+              "log)\n%s",
+              o.preset.c_str(), o.t_final, table.c_str());
+  nlohmann::json j = r.ToJson();
+  j["preset"] = o.preset;
+  j["t_final"] = o.t_final;
+  j["seeds"] = o.seeds;
+  j["log_seed"] = o.log_seed;
+  WriteJsonFileAtomic(out.path() + "/table2_sensitivity.json", j);
+  WriteFileAtomic(out.path() + "/table2_sensitivity.md", table);
+  out.Commit();
+  std::printf("%zu cells in %.2f s; written %s/table2_sensitivity.json and %s/table2_sensitivity.md\n", r.cells.size(),
+              r.wall_seconds, o.out_dir.c_str(), o.out_dir.c_str());
+}
 
 void RunCompare(const CompareOptions& o) {
   CheckOutputDirectory(o.out_dir, "--out");
@@ -57,6 +91,10 @@ void RunCompare(const CompareOptions& o) {
   t.scenario.t_final = o.t_final;
   std::string why;
   if (!t.IsValid(&why)) throw InputError("compare: " + why);
+  if (o.sensitivity) {
+    RunCompareSensitivity(o, t);
+    return;
+  }
   const IdentLog log = o.log_path.empty()
                            ? ParseIdentLog(FormatCsv(ClosedLoopIdentLog(o.log_seed)), "closed-loop log (generated)")
                            : ReadIdentLog(o.log_path);
@@ -91,6 +129,8 @@ void AddCompareCommand(CLI::App& app) {
       "Examples:\n"
       "  t3tune compare --out runs/quick --seeds 3 --horizon 3 --process-intensities 0,0.1 --measurement-intensities 0\n"
       "The full experiment: `t3tune compare --out runs/compare --seeds 20 --gains common,tuned`.\n"
+      "Per sensitivity cell (docs/results.md): `t3tune compare --out runs/sens --sensitivity --seeds 10\n"
+      "  --process-intensities 0,0.01 --measurement-intensities 1e-6`.\n"
       "Each type is identified on its own from the same log (generated, or --log) with the same options.\n"
       "Noise is an intensity (PSD): process q [unit^2/s] held per Ts with variance q/Ts on z3', measurement\n"
       "r [unit^2 s] with variance r/Ts on each measured z_i. Estimation RMSE: the FLS estimate against the clean\n"
@@ -122,6 +162,13 @@ void AddCompareCommand(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_flag("!--no-plot", opts->plot, "Do not draw table2.png");
+  cmd->add_flag("--sensitivity", opts->sensitivity,
+                "Repeat the experiment per sensitivity cell (MF count, Ts, e(0), plant mild; common gains): "
+                "table2_sensitivity.md/.json");
+  cmd->add_option("--sensitivity-cells", opts->sensitivity_cells,
+                  "Cells of --sensitivity (default all): base, '3 x 3 MFs', '7 x 7 MFs', 'Ts = 5 ms', 'Ts = 10 ms', "
+                  "'e(0) x 0.5', 'e(0) x 2', 'plant mild'")
+      ->delimiter(',');
   cmd->callback([opts] { RunCompare(*opts); });
 }
 

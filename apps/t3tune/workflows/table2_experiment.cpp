@@ -59,9 +59,10 @@ struct CellKey {
 const char* Table2GainsToString(Table2Gains g) { return g == Table2Gains::kCommon ? "common" : "tuned"; }
 const char* NoiseKindToString(NoiseKind k) { return k == NoiseKind::kProcess ? "process" : "measurement"; }
 
-CsvTable ClosedLoopIdentLog(std::uint64_t seed) {
+CsvTable ClosedLoopIdentLog(std::uint64_t seed, const PlantPtr& plant) {
   const ControllerConfig controller = MakeControllerConfig(ControllerPreset::kDefault);
   Scenario scenario;
+  scenario.plant = plant;
   scenario.process_noise_variance = 0.05;
   scenario.process_seed = seed;
   RolloutWorkspace ws(controller);

@@ -49,8 +49,9 @@ const char* NoiseKindToString(NoiseKind k);  // "process", "measurement"
 
 // The log every type is identified from: the default controller on the case study, process noise of intensity
 // 5e-5 unit^2/s (variance 0.05 per Ts = 1 ms), the logged z with measurement noise of variance 1e-4, columns
-// t, z1..z3, u1, u2, e1..e3, F_true (F_true = the clean Delta). Throws std::runtime_error if the run diverges.
-CsvTable ClosedLoopIdentLog(std::uint64_t seed);
+// t, z1..z3, u1, u2, e1..e3, F_true (F_true = the clean Delta). `plant` replaces the case study's F + d (the
+// Table 2 sensitivity's second plant is logged the same way). Throws std::runtime_error if the run diverges.
+CsvTable ClosedLoopIdentLog(std::uint64_t seed, const PlantPtr& plant = CaseStudyPlant());
 
 // The identification of the controller's estimator from ClosedLoopIdentLog (error frame, inputs e1, e3, 5 x 5
 // MFs, 1 thread) for `type`: what the main job and the Table 2 experiment use.
