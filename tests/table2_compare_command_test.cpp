@@ -53,5 +53,28 @@ TEST(Table2CompareCommand, SmallRunWritesTheTable) {
   std::filesystem::remove_all(out);
 }
 
+TEST(Table2CompareCommand, SensitivityBadInputAndASmallRun) {
+  const std::string out = testing::TempDir() + "/compare_sens_" + std::to_string(getpid());
+  std::string err;
+  EXPECT_EQ(RunT3tune("compare --out " + out + " --sensitivity --sensitivity-cells 'Ts = 2 ms'", &err), 2);
+  EXPECT_NE(err.find("unknown sensitivity cell 'Ts = 2 ms'"), std::string::npos) << err;
+  EXPECT_EQ(RunT3tune("compare --out " + out + " --sensitivity --gains tuned", &err), 2);
+  EXPECT_NE(err.find("common gains only"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(out));  // nothing written
+  ASSERT_EQ(RunT3tune("compare --out " + out +
+                          " --sensitivity --sensitivity-cells 'base,7 x 7 MFs' --seeds 2 --horizon 2.5"
+                          " --process-intensities 0 --measurement-intensities 1e-6 --threads 2",
+                      &err),
+            0)
+      << err;
+  const nlohmann::json j = ReadJsonFile(out + "/table2_sensitivity.json");
+  ASSERT_EQ(j.at("cells").size(), 2u);
+  EXPECT_EQ(j.at("cells").at(1).at("name"), "7 x 7 MFs");
+  EXPECT_EQ(j.at("cells").at(1).at("table2").at("identifications").at(0).at("rules"), 49);
+  EXPECT_EQ(j.at("cells").at(0).at("table2").at("cells").size(), 6u);  // 2 intensities x 3 types
+  EXPECT_TRUE(std::filesystem::exists(out + "/table2_sensitivity.md"));
+  std::filesystem::remove_all(out);
+}
+
 }  // namespace
 }  // namespace t3tune
