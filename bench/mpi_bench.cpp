@@ -90,7 +90,7 @@ Measured RunOnce(const Layout& l, const std::string& spec, int evaluations, cons
   m.idle_fraction = s.at("coordinator_wait_seconds").get<double>() / m.seconds;
   m.cpu_seconds_per_rollout = (ChildrenCpuSeconds() - cpu0) / static_cast<double>(m.rollouts);
   m.checkpoint_bytes_per_outcome =
-      static_cast<double>(fs::file_size(out + "/checkpoint.json")) / static_cast<double>(m.rollouts);
+      static_cast<double>(fs::file_size(out + "/checkpoint.jsonl")) / static_cast<double>(m.rollouts);
   return m;
 }
 
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
   std::printf("per rollout: %.2f ms of one core by the wall clock (2 cores / the median 1 x 2 rate), %.2f ms of "
               "CPU time (user + system of the run's processes, setup included; least of all runs)\n",
               1e3 * 2.0 / median_rate[0], 1e3 * cpu);
-  std::printf("checkpoint.json: %.0f bytes per scenario outcome\n", runs[0][0].checkpoint_bytes_per_outcome);
+  std::printf("checkpoint.jsonl: %.0f bytes per scenario outcome\n", runs[0][0].checkpoint_bytes_per_outcome);
   fs::remove_all(work);
   return 0;
 }

@@ -302,31 +302,50 @@ TEST(MalformedInputTest, CheckpointFiles) {
   const testing::ProgramRun r = testing::RunT3tune(
       {"tune", "--spec", spec, "--out", run.string(), "--max-evaluations", "3", "--quiet", "--threads", "1"}, run.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  const std::string valid_text = ReadText((run / "checkpoint.json").string());
-  const nlohmann::json valid = nlohmann::json::parse(valid_text);
-  const auto with = [&](const std::function<void(nlohmann::json&)>& edit, bool resign) {
-    nlohmann::json m = valid;
-    edit(m);
-    if (resign) m["checksum"] = CheckpointChecksum(m);
-    return m.dump(1);
+  const std::string valid_text = ReadText((run / "checkpoint.jsonl").string());
+  // The stream's lines: 0 the header, 1 the initial record, 2.. start 0's records.
+  std::vector<nlohmann::json> valid;
+  for (size_t pos = 0; pos < valid_text.size();) {
+    const size_t end = valid_text.find('\n', pos);
+    valid.push_back(nlohmann::json::parse(valid_text.substr(pos, end - pos)));
+    pos = end + 1;
+  }
+  ASSERT_GE(valid.size(), 4u);
+  const auto with = [&](const std::function<void(std::vector<nlohmann::json>&)>& edit, bool resign) {
+    std::vector<nlohmann::json> lines = valid;
+    edit(lines);
+    if (resign) return SealCheckpointLines(lines);
+    std::string text;
+    for (const nlohmann::json& line : lines) text += line.dump() + "\n";
+    return text;
   };
-  const std::vector<Malformed> cases = WithJson({
-      {"edited cost", with([](nlohmann::json& m) { m["initial"]["cost"] = -5.0; }, false), "checksum: does not match"},
-      {"flipped digit", Replace(valid_text, "\"elapsed_seconds\": ", "\"elapsed_seconds\": 1"), "checksum"},
-      {"no checksum", with([](nlohmann::json& m) { m.erase("checksum"); }, false), "checksum: missing"},
-      {"old version", with([](nlohmann::json& m) { m["format"] = "t3tune-checkpoint/1"; }, true), "format"},
-      {"short scenario_costs", with([](nlohmann::json& m) { m["initial"]["scenario_costs"].erase(0); }, true),
-       "initial.scenario_costs: expected 4 entries"},
-      {"null cost", with([](nlohmann::json& m) { m["initial"]["cost"] = nullptr; }, true), "initial.cost"},
-      {"x too long", with([](nlohmann::json& m) { m["initial"]["x"].push_back(1.0); }, true), "initial.x: expected 3"},
-      {"gain out of range", with([](nlohmann::json& m) { m["initial"]["x"][0] = 1e6; }, true), "outside the variable's bounds"},
-      {"other run", with([](nlohmann::json& m) { m["identity"]["seed"] = 99; }, true), "identity.seed"},
-      {"wrong record index", with([](nlohmann::json& m) { m["starts"][0][0]["index"] = 5; }, true), "starts[0][0].index"},
-      {"outcomes short", with([](nlohmann::json& m) { m["initial"]["outcomes"] = nlohmann::json::array(); }, true),
-       "initial.outcomes: expected 4 entries"},
-  });
+  using Lines = std::vector<nlohmann::json>;
+  std::vector<Malformed> cases;
+  for (const Malformed& m : JsonSyntaxCases()) {  // as the header line
+    if (!m.text.empty()) cases.push_back({m.label, m.text + "\n", m.expected});
+  }
+  const std::vector<Malformed> specific = {
+      {"empty file", "", "empty"},
+      {"torn header", valid_text.substr(0, valid_text.find('\n')), ":1: incomplete header"},
+      {"line not JSON", std::string(valid_text).insert(valid_text.find('\n') + 1, "{\"x\": \n"), ":2: not valid JSON"},
+      {"edited cost", with([](Lines& l) { l[1]["record"]["cost"] = -5.0; }, false), ":2: checksum: does not match"},
+      {"flipped digit", Replace(valid_text, "\"elapsed_seconds\":", "\"elapsed_seconds\":1"), ":2: checksum"},
+      {"no checksum", with([](Lines& l) { l[2].erase("checksum"); }, false), ":3: checksum: missing"},
+      {"record removed", with([](Lines& l) { l.erase(l.begin() + 2); }, false), ":3: checksum: does not match"},
+      {"old version", with([](Lines& l) { l[0]["format"] = "t3tune-checkpoint/2"; }, true), ":1: format"},
+      {"short scenario_costs", with([](Lines& l) { l[1]["record"]["scenario_costs"].erase(0); }, true),
+       ":2: record.scenario_costs: expected 4 entries"},
+      {"null cost", with([](Lines& l) { l[1]["record"]["cost"] = nullptr; }, true), ":2: record.cost"},
+      {"x too long", with([](Lines& l) { l[1]["record"]["x"].push_back(1.0); }, true), ":2: record.x: expected 3"},
+      {"gain out of range", with([](Lines& l) { l[1]["record"]["x"][0] = 1e6; }, true), "outside the variable's bounds"},
+      {"other run", with([](Lines& l) { l[0]["identity"]["seed"] = 99; }, true), "identity.seed"},
+      {"wrong record index", with([](Lines& l) { l[2]["record"]["index"] = 5; }, true), ":3: record.index"},
+      {"outcomes short", with([](Lines& l) { l[1]["record"]["outcomes"] = nlohmann::json::array(); }, true),
+       ":2: record.outcomes: expected 4 entries"},
+  };
+  cases.insert(cases.end(), specific.begin(), specific.end());
   ExpectAllRefused(
-      "checkpoint", "checkpoint.json", cases,
+      "checkpoint", "checkpoint.jsonl", cases,
       [&](const std::string& dir, const std::string&) {
         return std::vector<std::string>{"tune", "--spec", spec, "--out", dir, "--resume", "--quiet"};
       });

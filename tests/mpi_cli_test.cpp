@@ -203,7 +203,7 @@ std::string InterruptThenResumeWithAnotherLayout(const std::string& name, const 
   std::vector<std::string> argv = Mpirun(3, args);
   argv.insert(argv.begin() + 1, mpirun_env.begin(), mpirun_env.end());
   const pid_t mpirun = test::SpawnCommand(argv, cut);
-  const std::string checkpoint = cut + ".partial/checkpoint.json";  // staged there while the run lasts
+  const std::string checkpoint = cut + ".partial/checkpoint.jsonl";  // staged there while the run lasts
   end_job(mpirun, checkpoint);
   const int status = test::Wait(mpirun);
   EXPECT_NE(status, 0) << "the job went on without rank 1";

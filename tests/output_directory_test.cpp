@@ -99,13 +99,13 @@ TEST(OutputDirectory, FailureBeforeCommitLeavesTheOldDirectoryUntouched) {
 TEST(OutputDirectory, KilledRunsLeftoverIsClearedOrKeptForResume) {
   const std::string root = FreshDir("leftover");
   const std::string dir = root + "/out";
-  WriteFileAtomic(dir + ".partial/checkpoint.json", "left by a killed run");
+  WriteFileAtomic(dir + ".partial/checkpoint.jsonl", "left by a killed run");
   {
     OutputDirectory keep(dir, "--out", /*keep_leftover=*/true);
-    EXPECT_EQ(ReadFileToString(keep.path() + "/checkpoint.json"), "left by a killed run");
+    EXPECT_EQ(ReadFileToString(keep.path() + "/checkpoint.jsonl"), "left by a killed run");
     keep.KeepOnFailure();
   }  // no Commit: the leftover stays as the resume point
-  EXPECT_TRUE(fs::exists(dir + ".partial/checkpoint.json"));
+  EXPECT_TRUE(fs::exists(dir + ".partial/checkpoint.jsonl"));
   {
     OutputDirectory fresh(dir, "--out");
     EXPECT_TRUE(fs::is_empty(fresh.path()));

@@ -137,6 +137,45 @@ TEST(PathReference, SingularPathsAreFoundWithTheirTime) {
   EXPECT_LT(LaneChangePath(1.0, 1.0, 1.0, 5.0, 0, 0).FindSingularity(10.0, 0.01), 0.0);
 }
 
+// A graph y = x / 2 that counts how often it is evaluated.
+class CountingGraph final : public GraphPath {
+ public:
+  CountingGraph() : GraphPath(1.0, 0.0, 0.0) {}
+  nlohmann::json Describe() const override { return {{"kind", "counting"}}; }
+  mutable long calls = 0;
+
+ private:
+  void Graph(double x, double* g) const override {
+    ++calls;
+    g[0] = 0.5 * x;
+    g[1] = 0.5;
+    g[2] = g[3] = 0.0;
+  }
+};
+
+// The set-up check of a path whose ud1 does not depend on t costs the same for a 10 s and a 2 * 10^6 s horizon
+// (1025 samples at most); in a chart where ud1 varies it scans every step.
+TEST(PathReference, SingularityCheckOfAParametricPathDoesNotGrowWithTheHorizon) {
+  CountingGraph graph;
+  EXPECT_LT(graph.FindSingularity(10.0, 1e-2), 0.0);  // 1001 steps
+  const long per_sample = graph.calls / 1001;
+  EXPECT_EQ(graph.calls, 1001 * per_sample);
+  for (double horizon : {20.0, 2e6, 2e9}) {
+    graph.calls = 0;
+    EXPECT_LT(graph.FindSingularity(horizon, 1e-2), 0.0);
+    EXPECT_EQ(graph.calls, 1025 * per_sample) << horizon << " s";
+  }
+  graph.SetChart(HeadingChart());     // theta' = 0 for this straight graph: singular at once
+  EXPECT_EQ(graph.FindSingularity(2e6, 1e-2), 0.0);
+  // Where ud1 varies every step is scanned: the circle in the x-chart, found at its time whatever the horizon.
+  CirclePath circle(1.0, 2.0, 0.0, 0.0, 0.0, false);
+  circle.SetChart(XChart());
+  EXPECT_NEAR(circle.FindSingularity(1e4, 1e-3), M_PI, 2e-3);
+  // An overflowing constant shows in the bounded samples too: the third derivative -A k^3 cos(k x) of the
+  // sinusoid is infinite at x = 0.
+  EXPECT_EQ(SinusoidPath(1.0, 1e300, 1e-3, 0.0, 0.0).FindSingularity(2e6, 1e-2), 0.0);
+}
+
 // Samples of the lane change at 20 ms, through the table's spline: ud within 1e-3 of the formula's.
 TEST(PathReference, TableOfLaneChangeSamplesGivesItsInputs) {
   const LaneChangePath lane(1.5, 2.0, 1.2, 6.0, 0.0, 0.0);

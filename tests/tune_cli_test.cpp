@@ -116,7 +116,7 @@ TEST(TuneCli, SigintThenResumeEndsWhereAnUninterruptedRunEnds) {
     fs::remove_all(cut + "/summary.json");
     const pid_t pid = Spawn(args, cut);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!fs::exists(cut + ".partial/checkpoint.json") && std::chrono::steady_clock::now() < deadline) {
+    while (!fs::exists(cut + ".partial/checkpoint.jsonl") && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     ::kill(pid, SIGINT);

@@ -64,7 +64,7 @@ TEST(TuneKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes) 
     }
     ASSERT_EQ(status, 128 + SIGKILL) << "point " << i << ": the run always finished before the kill";
     EXPECT_FALSE(fs::exists(out)) << "point " << i << ": a killed run left files under the final name";
-    const bool checkpointed = fs::exists(out + ".partial/checkpoint.json");
+    const bool checkpointed = fs::exists(out + ".partial/checkpoint.jsonl");
     (checkpointed ? after_a_checkpoint : before_first_checkpoint) += 1;
 
     std::vector<std::string> resume = common;

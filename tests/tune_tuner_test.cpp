@@ -10,9 +10,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
+#include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "tune_test_problems.hpp"
 
@@ -314,10 +317,17 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     o.max_evaluations = 120;
     o.num_threads = threads;
     o.checkpoint_path = ck;  // written at the end of every session, interrupted or not
+    const std::string history = TempPath("resume_" + std::to_string(threads) + ".csv");
+    o.history_path = history;  // streamed: each session's file must be what its summary says, row for row
+    const auto expect_streamed_history = [&](const TuneSummary& s, const char* session) {
+      EXPECT_EQ(s.history_path, history);
+      EXPECT_EQ(ReadFileToString(history), FormatCsv(TuneHistoryTable(s))) << session << ", " << threads << " thread(s)";
+    };
 
     QuadraticEnsemble ref_problem = MakeQuadratic();
     TuneSummary reference;
     Tune(o, &ref_problem, &reference);
+    expect_streamed_history(reference, "reference");
     std::remove(ck.c_str());
 
     // Two interruptions (after 100 and after 300 rollouts), then a final resume.
@@ -328,6 +338,7 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     p1.stop_after_calls = 100;
     o.stop_flag = &stop;
     Tune(o, &p1, &first);
+    expect_streamed_history(first, "first");
     EXPECT_EQ(first.termination, TuneTermination::kInterrupted);
     EXPECT_LT(first.evaluations, reference.evaluations);
     ASSERT_TRUE(std::filesystem::exists(ck));
@@ -338,6 +349,7 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     p2.stop_flag = &stop;
     p2.stop_after_calls = 200;
     Tune(o, &p2, &second);
+    expect_streamed_history(second, "second");
     EXPECT_EQ(second.termination, TuneTermination::kInterrupted);
     EXPECT_EQ(second.replayed_evaluations, first.evaluations);
     EXPECT_GT(second.evaluations, first.evaluations);
@@ -348,6 +360,7 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     QuadraticEnsemble p_stopped = MakeQuadratic();
     TuneSummary stopped;
     Tune(o, &p_stopped, &stopped);
+    expect_streamed_history(stopped, "stopped while replaying");
     EXPECT_EQ(stopped.termination, TuneTermination::kInterrupted);
     EXPECT_EQ(p_stopped.calls.load(), 0);
     EXPECT_EQ(stopped.evaluations, second.evaluations);
@@ -357,6 +370,7 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     stop = false;
     QuadraticEnsemble p3 = MakeQuadratic();
     Tune(o, &p3, &last);
+    expect_streamed_history(last, "last");
     EXPECT_EQ(last.replayed_evaluations, second.evaluations);
     EXPECT_EQ(last.rollouts, 4LL * (reference.evaluations - second.evaluations));
     ExpectSameHistory(reference, last);
@@ -367,43 +381,90 @@ TEST(Tuner, InterruptedThenResumedEqualsUninterrupted) {
     Tune(o, &p4, &again);
     EXPECT_EQ(again.rollouts, 0);
     ExpectSameHistory(reference, again);
+    expect_streamed_history(again, "again");
     std::remove(ck.c_str());
+    std::remove(history.c_str());
   }
 }
 
-// Reads the checkpoint from inside the rollouts: with interval 0 it must always hold every finished evaluation.
-class CheckpointWatcher : public QuadraticEnsemble {
+// Reads the checkpoint and the streamed history from inside the rollouts (single-threaded use only).
+class OutputWatcher : public QuadraticEnsemble {
  public:
-  CheckpointWatcher(std::string path) : QuadraticEnsemble(QuadraticVariables(), QuadraticCentres()), path_(path) {}
+  OutputWatcher(std::string checkpoint, std::string history)
+      : QuadraticEnsemble(QuadraticVariables(), QuadraticCentres()), checkpoint_(checkpoint), history_(history) {}
   ScenarioOutcome Outcome(const std::vector<double>& x, int s) const override {
-    if (s == 0 && std::filesystem::exists(path_)) {
-      const TuneCheckpoint c = ReadCheckpoint(path_);
+    if (s == 0 && std::filesystem::exists(checkpoint_)) {
+      const TuneCheckpoint c = ReadCheckpoint(checkpoint_);
       size_t n = c.has_initial ? 1 : 0;
       for (const auto& st : c.starts) n += st.size();
       seen.push_back(static_cast<int>(n));
+      checkpoint_text.push_back(ReadFileToString(checkpoint_));
+      history_text.push_back(ReadFileToString(history_));
     }
     return QuadraticEnsemble::Outcome(x, s);
   }
-  mutable std::vector<int> seen;  // single-threaded use only
+  mutable std::vector<int> seen;
+  mutable std::vector<std::string> checkpoint_text, history_text;
 
  private:
-  std::string path_;
+  std::string checkpoint_, history_;
 };
 
-TEST(Tuner, CheckpointIsWrittenAtTheInterval) {
-  const std::string ck = TempPath("interval.json");
+size_t Lines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+// With interval 0 the checkpoint holds every finished evaluation when the next one starts, and it only ever
+// grows by that evaluation's line: what was on disk before is never rewritten (the cost of a checkpoint is one
+// record, whatever the count). history.csv grows the same way, a row per finished evaluation.
+TEST(Tuner, CheckpointAndHistoryGrowByOneLinePerEvaluation) {
+  const std::string ck = TempPath("interval.jsonl"), history = TempPath("interval.csv");
   std::remove(ck.c_str());
-  CheckpointWatcher p(ck);
+  OutputWatcher p(ck, history);
   TuneOptions o = Quiet();
   o.max_evaluations = 12;
   o.checkpoint_path = ck;
+  o.history_path = history;
   o.checkpoint_interval_seconds = 0.0;
   TuneSummary s;
   Tune(o, &p, &s);
   // Evaluation k (k >= 1) starts with k finished evaluations on disk.
   ASSERT_EQ(p.seen.size(), static_cast<size_t>(s.evaluations - 1));
-  for (size_t k = 0; k < p.seen.size(); ++k) EXPECT_EQ(p.seen[k], static_cast<int>(k + 1));
+  const std::string final_checkpoint = ReadFileToString(ck), final_history = ReadFileToString(history);
+  EXPECT_EQ(final_history, FormatCsv(TuneHistoryTable(s)));
+  for (size_t k = 0; k < p.seen.size(); ++k) {
+    EXPECT_EQ(p.seen[k], static_cast<int>(k + 1));
+    EXPECT_EQ(Lines(p.checkpoint_text[k]), k + 2) << "header + " << k + 1 << " records";
+    EXPECT_EQ(final_checkpoint.compare(0, p.checkpoint_text[k].size(), p.checkpoint_text[k]), 0) << k;
+    EXPECT_EQ(Lines(p.history_text[k]), k + 2) << "header + " << k + 1 << " rows";
+    EXPECT_EQ(final_history.compare(0, p.history_text[k].size(), p.history_text[k]), 0) << k;
+  }
   std::remove(ck.c_str());
+  std::remove(history.c_str());
+}
+
+// Several starts at once: a later start's rows wait until the earlier starts end, so the file is in history
+// order (initial, start 0, start 1, ...) and the same bytes for any thread count.
+TEST(Tuner, StreamedHistoryIsInHistoryOrderForAnyThreadCount) {
+  std::string bytes[2];
+  for (int threads : {1, 2}) {
+    const std::string history = TempPath("order_" + std::to_string(threads) + ".csv");
+    QuadraticEnsemble p = MakeQuadratic();
+    TuneOptions o = Quiet();
+    o.num_starts = 3;
+    o.max_evaluations = 60;
+    o.num_threads = threads;
+    o.history_path = history;
+    TuneSummary s;
+    Tune(o, &p, &s);
+    bytes[threads - 1] = ReadFileToString(history);
+    EXPECT_EQ(bytes[threads - 1], FormatCsv(TuneHistoryTable(s)));
+    const CsvTable t = ParseCsv(bytes[threads - 1], history);
+    const std::vector<double>& start = t.Column("start", history);
+    EXPECT_TRUE(std::is_sorted(start.begin(), start.end()));
+    EXPECT_EQ(start.front(), -1.0);
+    EXPECT_EQ(start.back(), 2.0);
+    std::remove(history.c_str());
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
 }
 
 TEST(Tuner, ResumeWithALargerBudgetContinuesAFinishedRun) {

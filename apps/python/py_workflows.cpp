@@ -500,7 +500,7 @@ one control period and raises KeyboardInterrupt, writing nothing.)doc");
 spec: None (tuning/paper.yaml), a dict with the spec file's layout, YAML text, or a path to a spec file.
 config: a base simulation config path, overriding the spec's config: (--config).
 out_dir: when given, writes tuned.json, history.csv, summary.json and the checkpoint there, as the command line
-  does; resume=True continues from out_dir/checkpoint.json.
+  does; resume=True continues from out_dir/checkpoint.jsonl.
 threads (0 = every core), seed, max_evaluations, max_time (s), algorithm, starts, checkpoint_interval (s):
   the command line's overrides. The result does not depend on threads.
 progress: called as progress(info) on the calling thread after each evaluation, info = {"evaluations",

@@ -33,8 +33,9 @@ struct TuneCliOptions {
 // (DIR, copied into DIR.partial first); with neither (killed before its first checkpoint) the run starts over.
 void SelectResumePoint(const OutputDirectory& out, TuneOptions* options) {
   namespace fs = std::filesystem;
-  const std::string staged = out.path() + "/checkpoint.json", finished = out.final_path() + "/checkpoint.json";
+  const std::string staged = out.path() + "/checkpoint.jsonl", finished = out.final_path() + "/checkpoint.jsonl";
   options->checkpoint_path = staged;
+  options->history_path = out.path() + "/history.csv";
   if (!options->resume || fs::exists(staged)) return;
   if (fs::exists(finished)) {
     WriteFileAtomic(staged, ReadFileToString(finished));
@@ -108,7 +109,7 @@ void AddTuneCommand(CLI::App& app) {
       "Spec keys: docs/formats.md#tuning-spec-yaml (tuning/robust.yaml of the sources is a robust example).\n"
       "Under MPI, `mpirun -np 4 t3tune tune --out runs/tune --threads 2` runs 4 ranks x 2 threads.\n"
       "Writes DIR/tuned.json, DIR/history.csv, DIR/summary.json (the result: the same bytes for any --threads and\n"
-      "any number of MPI ranks), DIR/session.json (where and how long) and DIR/checkpoint.json, all at the end\n"
+      "any number of MPI ranks), DIR/session.json (where and how long) and DIR/checkpoint.jsonl, all at the end\n"
       "(until then the run writes into DIR.partial). Ctrl-C stops cleanly (exit status 130) keeping the best so\n"
       "far; --resume (also after a kill) then ends exactly where the uninterrupted run would, with any layout.\n"
       "Algorithms: " + TuneAlgorithmNames() + ".");

@@ -12,8 +12,9 @@ struct TooDeep {};
 
 }  // namespace
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  const std::string text = ReadFileToString(path);
+nlohmann::json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadFileToString(path), path); }
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& path) {
   // nlohmann parses iteratively, but copying, comparing and dumping a document recurse once per level: a
   // deeply nested file would overflow the stack later. Every format the program reads nests a few levels.
   const auto bound_depth = [](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {

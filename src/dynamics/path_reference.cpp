@@ -53,7 +53,14 @@ void PathReference::Kinematics(double t, const double*, double* zd, double* ud) 
 ReferenceSample PathReference::Sample(double t, const double*, const UnknownDynamics&) const { return SampleAt(t); }
 
 double PathReference::FindSingularity(double t_final, double step) const {
-  const long n = static_cast<long>(std::ceil(t_final / step));
+  // A constant ud1 is checked at 0; finiteness at kConstantKindSamples + 1 points spread over the horizon
+  // (or every step when that is fewer).
+  constexpr long kConstantKindSamples = 1024;
+  long n = static_cast<long>(std::ceil(t_final / step));
+  if (ForwardInputIsConstant() && n > kConstantKindSamples) {
+    n = kConstantKindSamples;
+    step = t_final / static_cast<double>(n);
+  }
   for (long k = 0; k <= n; ++k) {
     const double t = std::min(t_final, k * step);
     const ReferenceSample r = SampleAt(t);

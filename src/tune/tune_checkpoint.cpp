@@ -3,7 +3,12 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <limits>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
@@ -12,8 +17,6 @@
 
 namespace t3tune {
 namespace {
-
-constexpr const char* kCheckpointFormat = "t3tune-checkpoint/2";
 
 // JSON has no NaN or infinity; nlohmann writes them as null, and null reads back as NaN.
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -119,68 +122,184 @@ EvaluationRecord RecordFromJson(const JsonNode& n, const RecordShape& shape, int
 
 }  // namespace
 
-nlohmann::json CheckpointToJson(const TuneCheckpoint& c) {
-  nlohmann::json starts = nlohmann::json::array();
-  for (const auto& records : c.starts) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const EvaluationRecord& r : records) a.push_back(RecordToJson(r));
-    starts.push_back(a);
-  }
-  nlohmann::json j = {{"format", kCheckpointFormat},
-                      {"identity", c.identity},
-                      {"elapsed_seconds", c.elapsed_seconds},
-                      {"starts", starts}};
-  if (c.has_initial) j["initial"] = RecordToJson(c.initial);
-  j["checksum"] = CheckpointChecksum(j);
-  return j;
-}
-
-std::string CheckpointChecksum(const nlohmann::json& j) {
-  nlohmann::json body = j;
+std::string CheckpointLineChecksum(const std::string& previous, const nlohmann::json& line) {
+  nlohmann::json body = line;
   if (body.is_object()) body.erase("checksum");
-  // FNV-1a (64 bit) of the compact dump: objects dump with sorted keys and doubles in shortest round-trip
-  // form, so the text (and the sum) is the same after a read.
+  // FNV-1a (64 bit) of the previous line's sum and this line's compact dump: objects dump with sorted keys and
+  // doubles in shortest round-trip form, so the text (and the sum) is the same after a read.
   std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : previous) h = (h ^ c) * 1099511628211ull;
   for (const unsigned char c : body.dump()) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
   return std::string("fnv1a64:") + hex;
 }
 
-TuneCheckpoint CheckpointFromJson(const nlohmann::json& j, const std::string& path) {
-  const JsonNode top(j, "", path);
-  if (!j.is_object() || !j.contains("format") || j.at("format") != kCheckpointFormat) {
-    top.FailKey("format", std::string("not a tuning checkpoint of this version (expected \"") + kCheckpointFormat + "\")");
+namespace {
+
+nlohmann::json HeaderLine(const nlohmann::json& identity) {
+  return {{"format", kCheckpointFormat}, {"identity", identity}};
+}
+
+nlohmann::json RecordLine(const EvaluationRecord& r, double elapsed_seconds) {
+  return {{"elapsed_seconds", elapsed_seconds}, {"record", RecordToJson(r)}};
+}
+
+// Signs `line` after `*previous` and returns its text with the '\n'.
+std::string SealLine(nlohmann::json line, std::string* previous) {
+  *previous = CheckpointLineChecksum(*previous, line);
+  line["checksum"] = *previous;
+  return line.dump() + "\n";
+}
+
+}  // namespace
+
+std::vector<nlohmann::json> CheckpointLines(const TuneCheckpoint& c) {
+  std::vector<nlohmann::json> lines = {HeaderLine(c.identity)};
+  if (c.has_initial) lines.push_back(RecordLine(c.initial, c.elapsed_seconds));
+  for (const auto& records : c.starts) {
+    for (const EvaluationRecord& r : records) lines.push_back(RecordLine(r, c.elapsed_seconds));
   }
-  const JsonNode sum = top.Get("checksum");
-  if (!sum.value().is_string() || sum.value().get<std::string>() != CheckpointChecksum(j)) {
-    sum.Fail("does not match the contents (the file was edited or damaged); rerun without --resume");
-  }
+  if (lines.size() == 1) lines.push_back({{"elapsed_seconds", c.elapsed_seconds}});
+  return lines;
+}
+
+std::string SealCheckpointLines(std::vector<nlohmann::json> lines) {
+  std::string text, sum;
+  for (nlohmann::json& line : lines) text += SealLine(std::move(line), &sum);
+  return text;
+}
+
+TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path) {
   TuneCheckpoint c;
-  c.identity = top.Get("identity").value();
-  const RecordShape shape = ShapeFromIdentity(top.Get("identity"));
-  c.elapsed_seconds = top.Get("elapsed_seconds").NumberOrNaN();
-  if (top.Has("initial")) {
-    c.has_initial = true;
-    c.initial = RecordFromJson(top.Get("initial"), shape, -1, 0);
-  }
-  const JsonNode starts = top.Get("starts");
-  for (size_t s = 0; s < starts.Size(); ++s) {
-    const JsonNode start = starts.Element(s);
-    std::vector<EvaluationRecord> records;
-    for (size_t k = 0; k < start.Size(); ++k) {
-      records.push_back(RecordFromJson(start.Element(k), shape, static_cast<int>(s), static_cast<int>(k)));
+  RecordShape shape;
+  long num_starts = -1;  // from the identity, when it says
+  std::string sum;
+  size_t pos = 0;
+  for (long line_no = 1; pos < text.size(); ++line_no) {
+    const size_t end = text.find('\n', pos);
+    if (end == std::string::npos) {  // torn by a kill while appending: never acknowledged, dropped
+      if (line_no == 1) throw InputError::AtLine(path, 1, "incomplete header; rerun without --resume");
+      c.dropped_torn_record = true;
+      break;
     }
-    c.starts.push_back(std::move(records));
+    const std::string where = path + ":" + std::to_string(line_no);
+    nlohmann::json j;
+    try {
+      j = ParseJsonText(text.substr(pos, end - pos), where);
+    } catch (const InputError& e) {
+      // ParseJsonText names the text WHERE, or WHERE:1 for a syntax error (the text is this one line).
+      std::string what = e.what();
+      if (what.rfind(where + ":1: ", 0) == 0) what = where + ": " + what.substr(where.size() + 4);
+      throw InputError(what + " (the file was edited or damaged); rerun without --resume");
+    }
+    const JsonNode line(j, "", where);
+    if (!j.is_object()) line.Fail("expected an object (one per line)");
+    if (line_no == 1 && (!j.contains("format") || j.at("format") != kCheckpointFormat)) {
+      line.FailKey("format", std::string("not a tuning checkpoint of this version (expected \"") + kCheckpointFormat + "\")");
+    }
+    const JsonNode given = line.Get("checksum");
+    const std::string want = CheckpointLineChecksum(sum, j);
+    if (!given.value().is_string() || given.value().get<std::string>() != want) {
+      given.Fail("does not match the contents (the file was edited or damaged); rerun without --resume");
+    }
+    sum = want;
+    pos = end + 1;
+    if (line_no == 1) {
+      line.CheckKeys({"checksum", "format", "identity"});
+      c.identity = j.at("identity");
+      shape = ShapeFromIdentity(line.Get("identity"));
+      if (line.Get("identity").Has("num_starts")) {
+        num_starts = line.Get("identity").Get("num_starts").Integer(1, std::numeric_limits<int>::max());
+      }
+      continue;
+    }
+    line.CheckKeys({"checksum", "elapsed_seconds", "record"});
+    c.elapsed_seconds = line.Get("elapsed_seconds").Number();
+    if (!line.Has("record")) continue;
+    const JsonNode rec = line.Get("record");
+    const long start = rec.Get("start").Integer(-1, num_starts > 0 ? num_starts - 1 : std::numeric_limits<int>::max());
+    if (start == -1) {
+      if (c.has_initial || !c.starts.empty()) rec.Get("start").Fail("the initial record (-1) must come first, once");
+      c.initial = RecordFromJson(rec, shape, -1, 0);
+      c.has_initial = true;
+      continue;
+    }
+    if (!c.has_initial) rec.Get("start").Fail("a start's record before the initial one");
+    if (c.starts.size() <= static_cast<size_t>(start)) c.starts.resize(static_cast<size_t>(start) + 1);
+    std::vector<EvaluationRecord>& records = c.starts[static_cast<size_t>(start)];
+    records.push_back(RecordFromJson(rec, shape, static_cast<int>(start), static_cast<int>(records.size())));
   }
+  if (sum.empty()) throw InputError(path + ": empty; not a tuning checkpoint");
+  c.valid_bytes = pos;
+  c.last_checksum = sum;
   return c;
 }
 
+TuneCheckpoint ReadCheckpoint(const std::string& path) { return ParseCheckpoint(ReadFileToString(path), path); }
+
 void WriteCheckpoint(const std::string& path, const TuneCheckpoint& checkpoint) {
-  WriteJsonFileAtomic(path, CheckpointToJson(checkpoint));
+  WriteFileAtomic(path, SealCheckpointLines(CheckpointLines(checkpoint)));
 }
 
-TuneCheckpoint ReadCheckpoint(const std::string& path) { return CheckpointFromJson(ReadJsonFile(path), path); }
+CheckpointAppender::~CheckpointAppender() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void CheckpointAppender::StartNew(const std::string& path, const nlohmann::json& identity) {
+  path_ = path;
+  checksum_.clear();
+  pending_ = SealLine(HeaderLine(identity), &checksum_);
+  new_file_ = true;
+}
+
+void CheckpointAppender::Continue(const std::string& path, const TuneCheckpoint& read) {
+  path_ = path;
+  checksum_ = read.last_checksum;
+  keep_bytes_ = read.valid_bytes;
+  cut_ = true;
+}
+
+void CheckpointAppender::Add(const EvaluationRecord& record, double elapsed_seconds) {
+  pending_ += SealLine(RecordLine(record, elapsed_seconds), &checksum_);
+}
+
+void CheckpointAppender::Flush(double elapsed_seconds, bool always) {
+  if (pending_.empty()) {
+    if (!always) return;
+    pending_ += SealLine({{"elapsed_seconds", elapsed_seconds}}, &checksum_);
+  }
+  if (new_file_) {
+    // A new file appears whole, header and first records together: a kill before it leaves no checkpoint.
+    WriteFileAtomic(path_, pending_);
+    bytes_written_ += pending_.size();
+    new_file_ = false;
+    pending_.clear();
+    return;
+  }
+  Append(pending_);
+  pending_.clear();
+}
+
+void CheckpointAppender::Append(const std::string& bytes) {
+  if (file_ == nullptr) {
+    if (cut_) {  // drop the torn record a kill left, so the next line starts a line
+      std::error_code ec;
+      std::filesystem::resize_file(path_, keep_bytes_, ec);
+      if (ec) throw InputError(path_ + ": cannot truncate the torn last record: " + ec.message());
+      cut_ = false;
+    }
+    file_ = std::fopen(path_.c_str(), "ab");
+    if (file_ == nullptr) throw InputError(path_ + ": cannot append: " + std::strerror(errno));
+  }
+  // One write of whole lines, flushed and synced as the atomic rewrite was: a kill can tear at most the last
+  // line, which the reader drops.
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() || std::fflush(file_) != 0 ||
+      ::fdatasync(fileno(file_)) != 0) {
+    throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  }
+  bytes_written_ += bytes.size();
+}
 
 std::string FirstIdentityDifference(const nlohmann::json& a, const nlohmann::json& b) {
   if (!a.is_object() || !b.is_object()) return a == b ? "" : "identity";

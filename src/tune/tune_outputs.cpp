@@ -1,10 +1,14 @@
 #include "t3tune/tune/tune_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <system_error>
 #include <stdexcept>
 
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/tune/rollout_problem.hpp"
+#include "t3tune/tune/tune_history.hpp"
 
 namespace t3tune {
 namespace {
@@ -47,32 +51,15 @@ nlohmann::json TunedParametersJson(const TuningSpec& spec, const TuneSummary& su
 }
 
 CsvTable TuneHistoryTable(const TuneSummary& s) {
-  const size_t n = s.history.size();
-  std::vector<double> evaluation(n), start(n), index(n), cost(n), best(n), diverged(n);
-  std::vector<std::vector<double>> vars(s.variable_names.size(), std::vector<double>(n));
-  std::vector<std::vector<double>> per(s.scenario_names.size(), std::vector<double>(n));
-  double running = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    const EvaluationRecord& r = s.history[k];
-    running = k == 0 ? r.cost : std::min(running, r.cost);
-    evaluation[k] = static_cast<double>(k);
-    start[k] = r.start;
-    index[k] = r.index_in_start;
-    cost[k] = r.cost;
-    best[k] = running;
-    diverged[k] = r.num_diverged;
-    for (size_t i = 0; i < vars.size(); ++i) vars[i][k] = r.x[i];
-    for (size_t i = 0; i < per.size(); ++i) per[i][k] = r.scenario_costs[i];
-  }
   CsvTable t;
-  t.AddColumn("evaluation", evaluation);
-  t.AddColumn("start", start);
-  t.AddColumn("index_in_start", index);
-  t.AddColumn("cost", cost);
-  t.AddColumn("best_cost", best);
-  t.AddColumn("num_diverged", diverged);
-  for (size_t i = 0; i < vars.size(); ++i) t.AddColumn(s.variable_names[i], vars[i]);
-  for (size_t i = 0; i < per.size(); ++i) t.AddColumn("cost_" + s.scenario_names[i], per[i]);
+  t.names = HistoryColumnNames(s.variable_names, s.scenario_names);
+  t.columns.assign(t.names.size(), std::vector<double>(s.history.size()));
+  double best = 0.0;
+  for (size_t k = 0; k < s.history.size(); ++k) {
+    best = k == 0 ? s.history[k].cost : std::min(best, s.history[k].cost);
+    const std::vector<double> row = HistoryRow(k, s.history[k], best);
+    for (size_t c = 0; c < row.size() && c < t.columns.size(); ++c) t.columns[c][k] = row[c];
+  }
   return t;
 }
 
@@ -130,7 +117,12 @@ nlohmann::json TuneSessionJson(const TuneSummary& s) {
 
 void WriteTuneOutputs(const std::string& dir, const TuningSpec& spec, const TuneSummary& summary) {
   WriteJsonFileAtomic(dir + "/tuned.json", TunedParametersJson(spec, summary));
-  WriteCsvAtomic(dir + "/history.csv", TuneHistoryTable(summary));
+  // The tuner streams history.csv when TuneOptions::history_path names this file; else it is written here.
+  const std::string history = dir + "/history.csv";
+  std::error_code ec;
+  if (summary.history_path.empty() || !std::filesystem::equivalent(summary.history_path, history, ec)) {
+    WriteCsvAtomic(history, TuneHistoryTable(summary));
+  }
   WriteJsonFileAtomic(dir + "/summary.json", TuneSummaryJson(spec, summary));
   WriteJsonFileAtomic(dir + "/session.json", TuneSessionJson(summary));
 }

@@ -18,6 +18,7 @@
 #include "t3tune/tune/scenario_executor.hpp"
 #include "t3tune/tune/start_design.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
+#include "t3tune/tune/tune_history.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
 
 // The tuner's OpenMP: the starts as tasks (the executor adds each candidate's scenarios as tasks below them).
@@ -91,6 +92,7 @@ class TuneRun {
     nlopt_opt opt = nullptr;
     nlopt_result result = NLOPT_FAILURE;
     bool budget_spent = false;  // we force-stopped it at max_evaluations (some NLopt codes overshoot maxeval)
+    bool done = false;          // its task has returned (under mutex_)
     std::string error;
     std::vector<EvaluationRecord> records;          // appended only by the start's own task, under mutex_
     const std::vector<EvaluationRecord>* replay = nullptr;
@@ -101,7 +103,8 @@ class TuneRun {
   void RunStart(StartState* st);
   // Evaluates every scenario at x through the executor, fills outcomes and the aggregate; false when cut short.
   bool EvaluateCandidate(EvaluationRecord* rec);
-  void Record(StartState* st, EvaluationRecord rec);
+  // Keeps an evaluation (st null: the initial one); a simulated one goes to the checkpoint too.
+  void Record(StartState* st, EvaluationRecord rec, bool replayed);
   bool StopNow();
   double Elapsed() const {
     return prior_elapsed_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
@@ -114,8 +117,14 @@ class TuneRun {
     if (!error_) error_ = e;
     failed_ = true;
   }
-  TuneCheckpoint SnapshotLocked() const;
-  void WriteCheckpointLocked();
+  void FlushCheckpointLocked(bool always);
+  // Writes the history rows that are now known in history order (see TuneOptions::history_path).
+  void StreamHistoryLocked();
+  // The records a start reports: a session stopped while still replaying keeps the checkpoint's, so its best
+  // never regresses.
+  static const std::vector<EvaluationRecord>& ReportedRecords(const StartState& st) {
+    return st.replay != nullptr && st.replay->size() > st.records.size() ? *st.replay : st.records;
+  }
 
   const TuneOptions& options_;
   TuningProblem* problem_;
@@ -135,6 +144,10 @@ class TuneRun {
   EvaluationRecord initial_;
   std::vector<StartState> starts_;
   TuneCheckpoint resume_;
+  CheckpointAppender checkpoint_;
+  std::unique_ptr<HistoryCsvWriter> history_;
+  int history_start_ = -1;  // the next history row: the initial one (-1), else starts_[history_start_]'s
+  size_t history_index_ = 0;
   int evaluations_ = 0;
   int simulated_ = 0;
   int replayed_ = 0;
@@ -235,20 +248,23 @@ double TuneRun::Evaluate(StartState* st, const double* u) {
     ++evaluations_;
     (replayed ? replayed_ : simulated_) += 1;
   }
-  Record(st, std::move(rec));
+  Record(st, std::move(rec), replayed);
   return cost;
 }
 
-void TuneRun::Record(StartState* st, EvaluationRecord rec) {
+void TuneRun::Record(StartState* st, EvaluationRecord rec, bool replayed) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (rec.cost < best_seen_) best_seen_ = rec.cost;
   const double cost = rec.cost;
+  // Replayed records are in the checkpoint already; the file only ever grows by new ones.
+  if (!options_.checkpoint_path.empty() && !replayed) checkpoint_.Add(rec, Elapsed());
   if (st != nullptr) {
     st->records.push_back(std::move(rec));
   } else {
     initial_ = std::move(rec);
     has_initial_ = true;
   }
+  StreamHistoryLocked();
   meter_->Update(evaluations_, simulated_, best_seen_, Elapsed(), SessionElapsed(), false);
   if (options_.on_progress) {
     options_.on_progress({evaluations_, options_.max_evaluations + 1, cost, best_seen_, Elapsed()});
@@ -256,31 +272,33 @@ void TuneRun::Record(StartState* st, EvaluationRecord rec) {
   if (!options_.checkpoint_path.empty() &&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
           options_.checkpoint_interval_seconds) {
-    WriteCheckpointLocked();
+    FlushCheckpointLocked(false);
   }
 }
 
-TuneCheckpoint TuneRun::SnapshotLocked() const {
-  TuneCheckpoint c;
-  c.identity = identity_;
-  c.elapsed_seconds = Elapsed();
-  c.has_initial = has_initial_;
-  c.initial = initial_;
-  for (const StartState& st : starts_) {
-    // Keep the longer of what this session evaluated and what it was replaying, so a session stopped while
-    // still replaying never shortens the checkpoint.
-    if (st.replay != nullptr && st.replay->size() > st.records.size()) {
-      c.starts.push_back(*st.replay);
-    } else {
-      c.starts.push_back(st.records);
-    }
-  }
-  return c;
-}
-
-void TuneRun::WriteCheckpointLocked() {
-  WriteCheckpoint(options_.checkpoint_path, SnapshotLocked());
+void TuneRun::FlushCheckpointLocked(bool always) {
+  checkpoint_.Flush(Elapsed(), always);
   last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+void TuneRun::StreamHistoryLocked() {
+  if (!history_) return;
+  if (history_start_ == -1) {
+    if (!has_initial_) return;
+    history_->Add(initial_);
+    history_start_ = 0;
+  }
+  while (history_start_ < static_cast<int>(starts_.size())) {
+    const StartState& st = starts_[static_cast<size_t>(history_start_)];
+    if (history_index_ < st.records.size()) {
+      history_->Add(st.records[history_index_++]);
+      continue;
+    }
+    // A start whose report is still its checkpoint's records is left to the end of the run.
+    if (!st.done || &ReportedRecords(st) != &st.records) return;
+    ++history_start_;
+    history_index_ = 0;
+  }
 }
 
 void TuneRun::RunStart(StartState* st) {
@@ -310,6 +328,9 @@ void TuneRun::RunStart(StartState* st) {
   }
   nlopt_destroy(st->opt);
   st->opt = nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  st->done = true;
+  StreamHistoryLocked();
 }
 
 void TuneRun::Run(TuneSummary* summary) {
@@ -346,6 +367,15 @@ void TuneRun::Run(TuneSummary* summary) {
       throw InputError::AtKey(options_.checkpoint_path, "starts", "more starts than num_starts");
     }
     prior_elapsed_ = resume_.elapsed_seconds;
+    checkpoint_.Continue(options_.checkpoint_path, resume_);
+  } else if (!options_.checkpoint_path.empty()) {
+    checkpoint_.StartNew(options_.checkpoint_path, identity_);
+  }
+  if (!options_.history_path.empty()) {
+    std::vector<std::string> variable_names, scenario_names;
+    for (const TuningVariable& v : vars_) variable_names.push_back(v.name);
+    for (int s = 0; s < num_scenarios_; ++s) scenario_names.push_back(problem_->ScenarioName(s));
+    history_ = std::make_unique<HistoryCsvWriter>(options_.history_path, variable_names, scenario_names);
   }
   executor_->Prepare(problem_);
 
@@ -382,7 +412,7 @@ void TuneRun::Run(TuneSummary* summary) {
         ++evaluations_;
         ++replayed_;
       }
-      Record(nullptr, std::move(rec));
+      Record(nullptr, std::move(rec), /*replayed=*/true);
       have_initial = true;
     } else if (!StopNow()) {
       EvaluationRecord rec;
@@ -395,7 +425,7 @@ void TuneRun::Run(TuneSummary* summary) {
           ++evaluations_;
           ++simulated_;
         }
-        Record(nullptr, std::move(rec));
+        Record(nullptr, std::move(rec), /*replayed=*/false);
         have_initial = true;
       }
     }
@@ -424,7 +454,11 @@ void TuneRun::Run(TuneSummary* summary) {
     meter_->Update(evaluations_, simulated_, best_seen_, Elapsed(), SessionElapsed(), true);
     meter_->Finish();
     if (!options_.checkpoint_path.empty() && (has_initial_ || resume_.has_initial) && !error_) {
-      WriteCheckpointLocked();
+      try {
+        FlushCheckpointLocked(true);
+      } catch (...) {
+        error_ = std::current_exception();
+      }
     }
   }
   if (error_) std::rethrow_exception(error_);
@@ -452,9 +486,7 @@ void TuneRun::Run(TuneSummary* summary) {
   for (const StartState& st : starts_) {
     TuneStartReport rep;
     rep.start_x = st.index == 0 ? initial_x : ToVariables(vars_, st.u0);
-    // A session stopped while still replaying keeps the checkpoint's evaluations, so its best never regresses.
-    const std::vector<EvaluationRecord>& records =
-        st.replay != nullptr && st.replay->size() > st.records.size() ? *st.replay : st.records;
+    const std::vector<EvaluationRecord>& records = ReportedRecords(st);
     rep.evaluations = static_cast<int>(records.size());
     rep.best_cost = 2.0 * options_.divergence_penalty;
     for (const EvaluationRecord& r : records) {
@@ -474,6 +506,13 @@ void TuneRun::Run(TuneSummary* summary) {
     }
   }
   out.evaluations = static_cast<int>(out.history.size());
+  if (history_) {
+    // What the stream could not write during the run (rows of a start that ended still replaying) follows
+    // now: the rows written so far are a prefix of out.history, in the same order.
+    for (size_t k = history_->rows(); k < out.history.size(); ++k) history_->Add(out.history[k]);
+    history_->Finish();
+    out.history_path = history_->path();
+  }
   out.replayed_evaluations = replayed_;
   out.rollouts = rollouts_.load();
   out.session_seconds = SessionElapsed();

@@ -215,7 +215,7 @@ TuneSummary TuneOn(const MainJobOptions& o, int threads, TuningSpec spec, const 
   spec.options.max_evaluations = o.tune_evaluations;
   spec.options.num_threads = threads;
   spec.options.seed = o.seed;
-  spec.options.checkpoint_path = out_dir + "/checkpoint.json";
+  spec.options.checkpoint_path = out_dir + "/checkpoint.jsonl";
   RolloutProblem problem(spec);
   TuneSummary tune;
   Tune(spec.options, &problem, &tune);

@@ -27,7 +27,8 @@ TuneOptions TuneOptionsFor(const TuningSpec& spec, const TuneOverrides& o, const
   if (o.max_time >= 0.0) options.max_wall_seconds = o.max_time;
   if (o.checkpoint_interval >= 0.0) options.checkpoint_interval_seconds = o.checkpoint_interval;
   if (o.resume && o.out_dir.empty()) throw InputError("--resume: needs the output directory of the run to resume");
-  options.checkpoint_path = o.out_dir.empty() ? "" : o.out_dir + "/checkpoint.json";
+  options.checkpoint_path = o.out_dir.empty() ? "" : o.out_dir + "/checkpoint.jsonl";
+  options.history_path = o.out_dir.empty() ? "" : o.out_dir + "/history.csv";
   options.resume = o.resume;
   options.show_progress = o.show_progress;
   std::string why;

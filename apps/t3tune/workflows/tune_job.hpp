@@ -22,7 +22,7 @@ struct TuneOverrides {
   long long seed = -1;
   double max_time = -1.0;        // seconds; 0 = no limit
   double checkpoint_interval = -1.0;
-  std::string out_dir;           // checkpoint in OUT_DIR/checkpoint.json; empty: no checkpoint
+  std::string out_dir;           // checkpoint in OUT_DIR/checkpoint.jsonl, history.csv streamed there; empty: none
   bool resume = false;           // needs out_dir
   bool show_progress = true;     // the tuner's own line on stderr (only on a terminal)
 };

@@ -12,6 +12,8 @@ namespace t3tune {
 constexpr int kMaxJsonDepth = 64;
 
 nlohmann::json ReadJsonFile(const std::string& path);
+// The same for text already in memory; `source` names it in messages ("SOURCE:LINE: not valid JSON ...").
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
 // Atomic, 2-space indented, numbers in shortest round-trip form.
 void WriteJsonFileAtomic(const std::string& path, const nlohmann::json& j);
 

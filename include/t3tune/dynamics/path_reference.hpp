@@ -46,9 +46,14 @@ class PathReference : public ReferenceTrajectory {
   const RobotChart& Chart() const override { return *chart_; }
   void SetChart(const RobotChart& chart) { chart_ = &chart; }
 
-  // The first time in [0, t_final] (scanned every `step` s) where |ud1| < kMinForwardInput or the sample is
-  // not finite; a negative value when there is none.
+  // The first time in [0, t_final] where |ud1| < kMinForwardInput or the sample is not finite; a negative
+  // value when there is none. Scanned every `step` s, except for a kind whose ud1 does not depend on t: there
+  // a bounded number of samples decides (its entries are constants times bounded functions of t, so one that
+  // overflows shows wherever that function is not 0), and the cost does not grow with t_final.
   double FindSingularity(double t_final, double step) const;
+  // True when ud1 is the same at every t in the current chart (a line; a graph y = g(x) at constant speed in
+  // the x-chart; a circle in the heading chart).
+  virtual bool ForwardInputIsConstant() const { return false; }
 
  private:
   ReferenceSample SampleAt(double t) const;
@@ -59,6 +64,7 @@ class LinePath final : public PathReference {
  public:
   LinePath(double speed, double angle, double x0, double y0);
   PathPoint Path(double t) const override;
+  bool ForwardInputIsConstant() const override { return true; }  // ud1 = x' = v cos(a), or theta' = 0
   nlohmann::json Describe() const override;
 
  private:
@@ -70,6 +76,8 @@ class GraphPath : public PathReference {
  public:
   GraphPath(double speed, double x0, double y0) : PathReference(XChart()), speed_(speed), x0_(x0), y0_(y0) {}
   PathPoint Path(double t) const override;
+  // In the x-chart ud1 = x' = v.
+  bool ForwardInputIsConstant() const override { return &Chart() == &XChart(); }
 
  protected:
   // g and its first three derivatives in x, at x (the offset y0 is added by Path).
@@ -102,6 +110,8 @@ class CirclePath final : public PathReference {
   CirclePath(double speed, double radius, double cx, double cy, double start_angle, bool clockwise);
   PathPoint Path(double t) const override;
   double Heading(double t, const PathPoint&) const override { return phi0_ + sign_ * speed_ / radius_ * t; }
+  // In the heading chart ud1 = theta' = s v / R.
+  bool ForwardInputIsConstant() const override { return &Chart() != &XChart(); }
   nlohmann::json Describe() const override;
 
  private:

@@ -4,8 +4,8 @@
 //                 controller (every gain, composition, estimator model), "provenance": {tool, version, spec,
 //                 config, algorithm, starts, seed, evaluations, initial_cost, best_cost}}. Nothing in it depends
 //                 on the thread count or the machine, so runs that differ only in --threads give the same bytes.
-//   history.csv   one row per evaluation: evaluation, start (-1 = initial), index_in_start, cost, best_cost,
-//                 num_diverged, one column per variable, one cost column per scenario (cost_<name>).
+//   history.csv   one row per evaluation (tune_history.hpp), streamed by the tuner while it runs when
+//                 TuneOptions::history_path names DIR/history.csv, else written here from the summary.
 //   summary.json  initial_cost, best_cost, improvement, algorithm, termination, evaluations, seed, starts,
 //                 variables (initial and best) and the per-scenario breakdown before and after (cost, diverged,
 //                 every term), plus the resolved spec. Like tuned.json and history.csv it is the same bytes for

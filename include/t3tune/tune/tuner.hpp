@@ -6,7 +6,8 @@
 //   options.algorithm = TuneAlgorithm::kBobyqa;
 //   options.max_evaluations = 300;
 //   options.num_threads = 2;
-//   options.checkpoint_path = "out/checkpoint.json";     // optional; written atomically at intervals
+//   options.checkpoint_path = "out/checkpoint.jsonl";    // optional; records appended at intervals
+//   options.history_path = "out/history.csv";            // optional; rows written as evaluations complete
 //   std::string why;
 //   if (!options.IsValid(&why)) ...;
 //   TuneSummary summary;
@@ -71,9 +72,13 @@ struct TuneOptions {
   double ftol_rel = 1e-9;          // NLopt stopping tolerances (>= 0)
   double xtol_rel = 1e-7;
 
-  std::string checkpoint_path;     // empty: no checkpoint
-  double checkpoint_interval_seconds = 10.0;  // >= 0; 0 writes after every evaluation
+  std::string checkpoint_path;     // empty: no checkpoint (format: tune_checkpoint.hpp)
+  double checkpoint_interval_seconds = 10.0;  // >= 0; 0 appends after every evaluation
   bool resume = false;             // read checkpoint_path first and replay it
+  // Empty: none. Else history.csv (tune_history.hpp) written row by row in history order while the run goes:
+  // a row as soon as every row before it is known (with several starts running at once, a later start's rows
+  // wait in the tuner's records until the earlier starts end). Rewritten from its first row by a resumed run.
+  std::string history_path;
 
   bool show_progress = true;       // on stderr, only when it is a terminal
   const std::atomic<bool>* stop_flag = nullptr;  // polled before each candidate and scenario
@@ -120,6 +125,7 @@ struct TuneSummary {
                                           // stopped before the initial evaluation finished
   std::vector<TuneStartReport> starts;
 
+  std::string history_path;        // the history.csv the run streamed (TuneOptions::history_path), or ""
   int evaluations = 0;             // history.size()
   int replayed_evaluations = 0;    // answered from the checkpoint in this session
   long long rollouts = 0;          // scenario rollouts simulated in this session
