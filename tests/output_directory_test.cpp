@@ -162,7 +162,7 @@ struct WritingCommand {
   std::function<std::vector<std::string>(const std::string& out)> args;
   std::string a_file;              // one file it writes (relative to its directory)
   bool writes_directory = true;    // false: identify writes a model file and its report into an existing directory
-  bool keeps_partial = false;      // tune: a failed run's OUT.partial holds the checkpoint --resume continues from
+  bool keeps_partial = false;      // tune, validate: a failed run's OUT.partial holds what --resume continues from
 };
 
 // A log for identify, made once per test process.
@@ -196,7 +196,7 @@ std::vector<WritingCommand> WritingCommands() {
       {"validate", [=](const std::string& out) {
          return std::vector<std::string>{"validate", "--spec", specs + "/generated_validation.yaml", "--params",
                                          specs + "/validation_gains.json", "--threads", "1", "--out", out};
-       }, "histogram.png", true, false},
+       }, "histogram.png", true, true},
       {"compare", [](const std::string& out) {
          return std::vector<std::string>{"compare", "--seeds", "1", "--horizon", "3", "--process-intensities", "0",
                                          "--measurement-intensities", "0", "--threads", "1", "--out", out};

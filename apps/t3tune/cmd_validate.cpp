@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/core/json_file.hpp"
@@ -26,7 +27,7 @@ namespace {
 struct ValidateCliOptions {
   std::string params_path, spec_path, config_path, out_dir;
   int threads = 0, worst = 10;
-  bool no_plot = false;
+  bool no_plot = false, resume = false;
 };
 
 // The tracking RMSE of the finished rollouts as a step outline over at most 50 equal bins.
@@ -74,13 +75,27 @@ void RunValidate(const ValidateCliOptions& o) {
     executor->Serve(&problem);
     return;
   }
-  OutputDirectory out(o.out_dir, "--out");  // locked before the rollouts; rank 0 alone writes
-  executor->Prepare(&problem);
+  // Locked before the rollouts; rank 0 alone writes. A killed run's DIR.partial keeps its progress.
+  OutputDirectory out(o.out_dir, "--out", /*keep_leftover=*/o.resume);
+  out.KeepOnFailure();
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ScenarioOutcome> outcomes;
-  executor->Evaluate({}, &outcomes, [] { return false; });
+  ExecutorStats stats;
+  if (executor->NumProcesses() == 1) {
+    // On one process the rollouts go in blocks, each appended to progress.jsonl, which --resume continues
+    // from (the newest: DIR.partial's after a kill, else a finished run's in DIR).
+    namespace fs = std::filesystem;
+    const std::string progress = out.path() + "/progress.jsonl", finished = out.final_path() + "/progress.jsonl";
+    if (o.resume && !fs::exists(progress) && fs::exists(finished)) WriteFileAtomic(progress, ReadFileToString(finished));
+    const int per_block = 4 * executor->NumThreads();
+    outcomes = RunValidationRollouts(&problem, executor->NumThreads(), per_block, progress, o.resume, &stats.rollouts);
+  } else {
+    if (o.resume) throw InputError("--resume: validate resumes on one process only (run it without mpirun)");
+    executor->Prepare(&problem);
+    executor->Evaluate({}, &outcomes, [] { return false; });
+    stats = executor->Stats();
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const ExecutorStats stats = executor->Stats();
   const int processes = executor->NumProcesses(), threads_used = executor->NumThreads();
   const std::string layout = executor->Layout();
   executor.reset();  // the other ranks are done
@@ -130,7 +145,8 @@ void AddValidateCommand(CLI::App& app) {
       "The spec is a tuning spec (variables optional), usually with a generated ensemble (scenarios.generate).\n"
       "Writes DIR/scenarios.csv, DIR/summary.json (quantiles of tracking RMSE and energy, the diverged rate with\n"
       "its 95 % Wilson interval, the worst scenarios; the same bytes for any --threads and any number of MPI\n"
-      "ranks), DIR/session.json (layout, seconds, rollouts per second) and DIR/histogram.png.");
+      "ranks), DIR/session.json (layout, seconds, rollouts per second), DIR/histogram.png and, on one process,\n"
+      "DIR/progress.jsonl (the finished scenarios, appended while it runs: --resume continues from it).");
   cmd->add_option("--params", opts->params_path, "Gains to validate: tune's tuned.json or {\"gains\": {...}}")
       ->required();
   cmd->add_option("--spec", opts->spec_path, "Validation spec (YAML; the tuning spec format)")->required();
@@ -141,6 +157,9 @@ void AddValidateCommand(CLI::App& app) {
   cmd->add_option("--worst", opts->worst, "How many worst scenarios summary.json lists (default 10)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-plot", opts->no_plot, "Do not draw histogram.png (no gnuplot needed)");
+  cmd->add_flag("--resume", opts->resume,
+                "Continue a killed run into the same --out: the scenarios in its progress.jsonl are not simulated "
+                "again (one process only)");
   cmd->callback([opts] { RunValidate(*opts); });
 }
 

@@ -29,12 +29,7 @@ nlohmann::json Numbers(const std::vector<double>& v) {
 
 nlohmann::json RecordToJson(const EvaluationRecord& r) {
   nlohmann::json outcomes = nlohmann::json::array();
-  for (const ScenarioOutcome& o : r.outcomes) {
-    outcomes.push_back({{"cost", Number(o.cost)},
-                        {"diverged", o.diverged},
-                        {"progress", Number(o.progress)},
-                        {"terms", Numbers(o.terms)}});
-  }
+  for (const ScenarioOutcome& o : r.outcomes) outcomes.push_back(OutcomeToJson(o));
   return {{"start", r.start},
           {"index", r.index_in_start},
           {"u", Numbers(r.u)},
@@ -80,15 +75,7 @@ EvaluationRecord RecordFromJson(const JsonNode& n, const RecordShape& shape, int
   r.scenario_costs = n.Get("scenario_costs").NumbersOrNaN();
   r.num_diverged = Int(n.Get("num_diverged"));
   const JsonNode outs = n.Get("outcomes");
-  for (size_t i = 0; i < outs.Size(); ++i) {
-    const JsonNode out = outs.Element(i);
-    ScenarioOutcome o;
-    o.cost = out.Get("cost").NumberOrNaN();
-    o.diverged = out.Get("diverged").Bool();
-    o.progress = out.Get("progress").NumberOrNaN();
-    o.terms = out.Get("terms").NumbersOrNaN();
-    r.outcomes.push_back(std::move(o));
-  }
+  for (size_t i = 0; i < outs.Size(); ++i) r.outcomes.push_back(OutcomeFromJson(outs.Element(i)));
   // Everything later code indexes by variable or by scenario is checked here, so a short array is a message,
   // not a read past the end.
   const auto expect_size = [&](const char* key, size_t got, size_t want, const char* of) {
@@ -170,17 +157,15 @@ std::string SealCheckpointLines(std::vector<nlohmann::json> lines) {
   return text;
 }
 
-TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path) {
-  TuneCheckpoint c;
-  RecordShape shape;
-  long num_starts = -1;  // from the identity, when it says
+ChainedLines ReadChainedLines(const std::string& text, const std::string& path, const std::string& format) {
+  ChainedLines out;
   std::string sum;
   size_t pos = 0;
   for (long line_no = 1; pos < text.size(); ++line_no) {
     const size_t end = text.find('\n', pos);
     if (end == std::string::npos) {  // torn by a kill while appending: never acknowledged, dropped
       if (line_no == 1) throw InputError::AtLine(path, 1, "incomplete header; rerun without --resume");
-      c.dropped_torn_record = true;
+      out.dropped_torn_record = true;
       break;
     }
     const std::string where = path + ":" + std::to_string(line_no);
@@ -195,8 +180,8 @@ TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path)
     }
     const JsonNode line(j, "", where);
     if (!j.is_object()) line.Fail("expected an object (one per line)");
-    if (line_no == 1 && (!j.contains("format") || j.at("format") != kCheckpointFormat)) {
-      line.FailKey("format", std::string("not a tuning checkpoint of this version (expected \"") + kCheckpointFormat + "\")");
+    if (line_no == 1 && (!j.contains("format") || j.at("format") != format)) {
+      line.FailKey("format", "not a file of this kind and version (expected \"" + format + "\")");
     }
     const JsonNode given = line.Get("checksum");
     const std::string want = CheckpointLineChecksum(sum, j);
@@ -205,6 +190,37 @@ TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path)
     }
     sum = want;
     pos = end + 1;
+    out.lines.push_back(std::move(j));
+  }
+  if (sum.empty()) throw InputError(path + ": empty; not a checkpoint");
+  out.valid_bytes = pos;
+  out.last_checksum = sum;
+  return out;
+}
+
+nlohmann::json OutcomeToJson(const ScenarioOutcome& o) {
+  return {{"cost", Number(o.cost)}, {"diverged", o.diverged}, {"progress", Number(o.progress)}, {"terms", Numbers(o.terms)}};
+}
+
+ScenarioOutcome OutcomeFromJson(const JsonNode& out) {
+  ScenarioOutcome o;
+  o.cost = out.Get("cost").NumberOrNaN();
+  o.diverged = out.Get("diverged").Bool();
+  o.progress = out.Get("progress").NumberOrNaN();
+  o.terms = out.Get("terms").NumbersOrNaN();
+  return o;
+}
+
+TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path) {
+  TuneCheckpoint c;
+  RecordShape shape;
+  long num_starts = -1;  // from the identity, when it says
+  ChainedLines read = ReadChainedLines(text, path, kCheckpointFormat);
+  for (size_t k = 0; k < read.lines.size(); ++k) {
+    const long line_no = static_cast<long>(k) + 1;
+    const std::string where = path + ":" + std::to_string(line_no);
+    const nlohmann::json& j = read.lines[k];
+    const JsonNode line(j, "", where);
     if (line_no == 1) {
       line.CheckKeys({"checksum", "format", "identity"});
       c.identity = j.at("identity");
@@ -230,9 +246,9 @@ TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path)
     std::vector<EvaluationRecord>& records = c.starts[static_cast<size_t>(start)];
     records.push_back(RecordFromJson(rec, shape, static_cast<int>(start), static_cast<int>(records.size())));
   }
-  if (sum.empty()) throw InputError(path + ": empty; not a tuning checkpoint");
-  c.valid_bytes = pos;
-  c.last_checksum = sum;
+  c.valid_bytes = read.valid_bytes;
+  c.dropped_torn_record = read.dropped_torn_record;
+  c.last_checksum = read.last_checksum;
   return c;
 }
 
@@ -247,22 +263,32 @@ CheckpointAppender::~CheckpointAppender() {
 }
 
 void CheckpointAppender::StartNew(const std::string& path, const nlohmann::json& identity) {
+  StartNewWithHeader(path, HeaderLine(identity));
+}
+
+void CheckpointAppender::StartNewWithHeader(const std::string& path, const nlohmann::json& header) {
   path_ = path;
   checksum_.clear();
-  pending_ = SealLine(HeaderLine(identity), &checksum_);
+  pending_ = SealLine(header, &checksum_);
   new_file_ = true;
 }
 
 void CheckpointAppender::Continue(const std::string& path, const TuneCheckpoint& read) {
+  Continue(path, read.valid_bytes, read.last_checksum);
+}
+
+void CheckpointAppender::Continue(const std::string& path, std::uintmax_t valid_bytes, const std::string& last_checksum) {
   path_ = path;
-  checksum_ = read.last_checksum;
-  keep_bytes_ = read.valid_bytes;
+  checksum_ = last_checksum;
+  keep_bytes_ = valid_bytes;
   cut_ = true;
 }
 
 void CheckpointAppender::Add(const EvaluationRecord& record, double elapsed_seconds) {
-  pending_ += SealLine(RecordLine(record, elapsed_seconds), &checksum_);
+  AddLine(RecordLine(record, elapsed_seconds));
 }
+
+void CheckpointAppender::AddLine(const nlohmann::json& line) { pending_ += SealLine(line, &checksum_); }
 
 void CheckpointAppender::Flush(double elapsed_seconds, bool always) {
   if (pending_.empty()) {

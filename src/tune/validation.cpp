@@ -5,8 +5,14 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <filesystem>
+#include <limits>
+
+#include "t3tune/core/atomic_file.hpp"
 #include "t3tune/io/sim_config.hpp"
 #include "t3tune/tune/aggregate.hpp"
+#include "t3tune/tune/scenario_executor.hpp"
+#include "t3tune/tune/tune_checkpoint.hpp"
 
 namespace t3tune {
 namespace {
@@ -50,6 +56,57 @@ std::vector<double> FinishedTerm(const ValidationResult& r, int term) {
 }
 
 }  // namespace
+
+std::vector<ScenarioOutcome> RunValidationRollouts(TuningProblem* problem, int threads, int block,
+                                                   const std::string& progress_path, bool resume,
+                                                   long long* simulated) {
+  const int n = problem->NumScenarios();
+  const nlohmann::json identity = {{"problem", problem->Fingerprint()}, {"num_scenarios", n}};
+  std::vector<ScenarioOutcome> outcomes(static_cast<size_t>(n));
+  std::vector<bool> done(static_cast<size_t>(n), false);
+  CheckpointAppender progress;
+  if (resume && std::filesystem::exists(progress_path)) {
+    const ChainedLines read = ReadChainedLines(ReadFileToString(progress_path), progress_path, kValidationProgressFormat);
+    for (size_t k = 0; k < read.lines.size(); ++k) {
+      const std::string where = progress_path + ":" + std::to_string(k + 1);
+      const JsonNode line(read.lines[k], "", where);
+      if (k == 0) {
+        line.CheckKeys({"checksum", "format", "identity"});
+        if (read.lines[0].at("identity") != identity) {
+          line.Get("identity").Fail("written by a different validation (spec, gains or scenarios differ); rerun "
+                                    "without --resume");
+        }
+        continue;
+      }
+      line.CheckKeys({"checksum", "scenario", "outcome"});
+      const size_t s = static_cast<size_t>(line.Get("scenario").Integer(0, n - 1));
+      if (done[s]) line.Get("scenario").Fail("recorded twice");
+      outcomes[s] = OutcomeFromJson(line.Get("outcome"));
+      done[s] = true;
+    }
+    progress.Continue(progress_path, read.valid_bytes, read.last_checksum);
+  } else if (!progress_path.empty()) {
+    progress.StartNewWithHeader(progress_path, {{"format", kValidationProgressFormat}, {"identity", identity}});
+  }
+  problem->PrepareThreads(threads);
+  std::vector<int> todo;
+  for (int s = 0; s < n; ++s) {
+    if (!done[static_cast<size_t>(s)]) todo.push_back(s);
+  }
+  if (simulated != nullptr) *simulated = static_cast<long long>(todo.size());
+  for (size_t first = 0; first < todo.size(); first += static_cast<size_t>(block)) {
+    const std::vector<int> part(todo.begin() + static_cast<long>(first),
+                                todo.begin() + static_cast<long>(std::min(todo.size(), first + static_cast<size_t>(block))));
+    std::vector<ScenarioOutcome> got;
+    EvaluateScenarioSubset(problem, {}, part, threads, &got, [] { return false; });
+    for (size_t i = 0; i < part.size(); ++i) {
+      outcomes[static_cast<size_t>(part[i])] = got[i];
+      if (!progress_path.empty()) progress.AddLine({{"scenario", part[i]}, {"outcome", OutcomeToJson(got[i])}});
+    }
+    if (!progress_path.empty()) progress.Flush(0.0, false);
+  }
+  return outcomes;
+}
 
 RateInterval WilsonInterval(long long failures, long long trials, double z) {
   if (trials <= 0 || failures < 0 || failures > trials) {

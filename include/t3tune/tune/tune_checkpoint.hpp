@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "t3tune/core/json_node.hpp"
 #include "t3tune/tune/evaluation_record.hpp"
 
 namespace t3tune {
@@ -56,6 +57,20 @@ std::string SealCheckpointLines(std::vector<nlohmann::json> lines);
 // "fnv1a64:<16 hex digits>" of `previous` followed by the compact dump of `line` without its "checksum" key.
 std::string CheckpointLineChecksum(const std::string& previous, const nlohmann::json& line);
 
+// The scheme on its own, for other append-only progress files: the complete lines whose chained sums match
+// (the first must have "format" == `format`), a torn last line dropped. InputError("PATH:LINE: ...") for a line
+// that is not a JSON object, a wrong sum or another format.
+struct ChainedLines {
+  std::vector<nlohmann::json> lines;
+  std::uintmax_t valid_bytes = 0;
+  bool dropped_torn_record = false;
+  std::string last_checksum;
+};
+ChainedLines ReadChainedLines(const std::string& text, const std::string& path, const std::string& format);
+// A scenario outcome as checkpoints store it ({cost, diverged, progress, terms}; non-finite as null).
+nlohmann::json OutcomeToJson(const ScenarioOutcome& outcome);
+ScenarioOutcome OutcomeFromJson(const JsonNode& node);
+
 // Throws InputError("PATH:LINE: key: ...") for a malformed or tampered stream.
 TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path);
 TuneCheckpoint ReadCheckpoint(const std::string& path);
@@ -74,8 +89,12 @@ class CheckpointAppender {
 
   void StartNew(const std::string& path, const nlohmann::json& identity);
   void Continue(const std::string& path, const TuneCheckpoint& read);  // `read` = ReadCheckpoint(path)
+  // The same for any chained-lines file (ReadChainedLines): its header line, or what was read of it.
+  void StartNewWithHeader(const std::string& path, const nlohmann::json& header);
+  void Continue(const std::string& path, std::uintmax_t valid_bytes, const std::string& last_checksum);
 
   void Add(const EvaluationRecord& record, double elapsed_seconds);  // pending until Flush
+  void AddLine(const nlohmann::json& line);                          // any line (signed here)
   bool HasPending() const { return !pending_.empty(); }
   // Appends the pending records; with none, a line with only the elapsed time when `always` (the end of a
   // session). Throws InputError("PATH: write failed: REASON").

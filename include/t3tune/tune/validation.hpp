@@ -37,6 +37,20 @@ struct ValidationResult {
   long long num_diverged = 0;
 };
 
+constexpr const char* kValidationProgressFormat = "t3tune-validation-progress/1";
+
+// The rollouts of a validation on this process's `threads`, in blocks of `block` scenarios (scenario order),
+// each finished block appended to `progress_path` (empty: none) as lines of tune_checkpoint.hpp's chained
+// scheme: header {"format": kValidationProgressFormat, "identity": {"problem": fingerprint, "num_scenarios"}},
+// then {"scenario": s, "outcome": {...}} per finished scenario. With `resume` the outcomes recorded there are
+// taken instead of simulated (a torn last line dropped; another problem's file, an edited line, a scenario out
+// of range or repeated: InputError naming the file and line). Each outcome is a pure function of its scenario,
+// so the result is the same bytes however often the run was killed and resumed.
+// *simulated (when not null): the rollouts run in this session.
+std::vector<ScenarioOutcome> RunValidationRollouts(TuningProblem* problem, int threads, int block,
+                                                   const std::string& progress_path, bool resume,
+                                                   long long* simulated = nullptr);
+
 // Prices the outcomes (the spec's divergence penalty) and counts the diverged ones.
 ValidationResult MakeValidationResult(const TuningProblem& problem, std::vector<ScenarioOutcome> outcomes,
                                       double divergence_penalty);
