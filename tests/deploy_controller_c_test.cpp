@@ -112,6 +112,23 @@ std::vector<Variant> Variants() {
     v.push_back({"t1_tracking", c});
   }
   {
+    // First-order (Takagi-Sugeno) consequents: n + 1 numbers per rule and side, all of them adapted online.
+    // The default preset's own estimator structure (T3 on e1, e3) with first-order consequents.
+    ControllerConfig c = MakeControllerConfig(ControllerPreset::kDefault);
+    c.SetEstimatorModel(WithConsequents(c.estimator.model.WithFirstOrderConsequents(), 9, 0.5));
+    v.push_back({"first_order_t3", c});
+  }
+  {
+    ControllerConfig c = MakeControllerConfig(ControllerPreset::kDefault);
+    c.adaptation_signal = AdaptationSignal::kTrackingError;
+    c.estimator_target = EstimatorTarget::kPlant;
+    c.SetEstimatorModel(WithConsequents(
+        FlsModel::MakeGrid(FlsType::kT1, {"z1", "z2", "z3"}, {{-1.0, 1.0}, {-1.0, 2.0}, {-3.0, 3.0}}, {2, 3, 2})
+            .WithFirstOrderConsequents(),
+        10, 0.5));
+    v.push_back({"first_order_t1_plant", c});
+  }
+  {
     // Random gains anywhere inside their bounds (log-uniform where the table says so).
     ControllerConfig c = MakeControllerConfig(ControllerPreset::kDefault);
     std::mt19937_64 rng(6);
@@ -350,7 +367,7 @@ int RunLoop(const ControllerConfig& config, const LoopOptions& o,
 TEST(DeployControllerC, ClosedLoopRunsOfTheCaseStudyAgreeAtEveryStep) {
   // Lockstep: the library's controller drives the plant; the generated one sees the same measurements and must
   // give the same outputs and the same state (adapted consequents included) at every step of the whole run.
-  for (const std::string name : {"default", "filtered_plant_t2", "t1_tracking"}) {
+  for (const std::string name : {"default", "filtered_plant_t2", "t1_tracking", "first_order_t3", "first_order_t1_plant"}) {
     for (const double noise : {0.0, 0.01}) {
       const Variant& v = FindVariant(name);
       SCOPED_TRACE(v.name + (noise > 0.0 ? " noisy" : " clean"));

@@ -19,10 +19,12 @@ typedef @P@_real t3tune_adapter_real;
 #endif
 int t3tune_adapter_num_inputs(void);
 int t3tune_adapter_num_rules(void);
+int t3tune_adapter_num_consequents(void);
 double t3tune_adapter_fls(const double* x, const double* wbar, const double* wlow, double* xu, double* xl);
 
 int t3tune_adapter_num_inputs(void) { return @P@_FLS_NUM_INPUTS; }
 int t3tune_adapter_num_rules(void) { return @P@_FLS_NUM_RULES; }
+int t3tune_adapter_num_consequents(void) { return @P@_FLS_NUM_RULE_PARAMETERS; }
 
 static t3tune_adapter_real adapter_x[@P@_FLS_NUM_INPUTS];
 static t3tune_adapter_real adapter_wbar[@P@_FLS_NUM_RULE_PARAMETERS], adapter_wlow[@P@_FLS_NUM_RULE_PARAMETERS];
@@ -70,7 +72,7 @@ void t3tune_adapter_set_state(const double* s, int started, const double* wbar, 
   adapter_state.u_prev[0] = (t3tune_adapter_real)s[5];
   adapter_state.u_prev[1] = (t3tune_adapter_real)s[6];
   adapter_state.started = started;
-  for (l = 0; l < @P@_NUM_RULES; ++l) {
+  for (l = 0; l < @P@_NUM_CONSEQUENTS; ++l) {
     adapter_state.wbar[l] = (t3tune_adapter_real)wbar[l];
     adapter_state.wlow[l] = (t3tune_adapter_real)wlow[l];
   }
@@ -86,7 +88,7 @@ void t3tune_adapter_get_state(double* s, int* started, double* wbar, double* wlo
   s[5] = adapter_state.u_prev[0];
   s[6] = adapter_state.u_prev[1];
   *started = adapter_state.started;
-  for (l = 0; l < @P@_NUM_RULES; ++l) {
+  for (l = 0; l < @P@_NUM_CONSEQUENTS; ++l) {
     wbar[l] = adapter_state.wbar[l];
     wlow[l] = adapter_state.wlow[l];
   }
@@ -158,6 +160,7 @@ F Lookup(const SharedObject& lib, const char* name) {
 struct CompiledCCode::Functions {
   int (*num_inputs)(void) = nullptr;
   int (*num_rules)(void) = nullptr;
+  int (*num_consequents)(void) = nullptr;
   double (*fls)(const double*, const double*, const double*, double*, double*) = nullptr;
   void (*init)(void) = nullptr;
   void (*set_state)(const double*, int, const double*, const double*) = nullptr;
@@ -184,6 +187,7 @@ CompiledCCode::CompiledCCode(const CCode& code, const CToolchain& toolchain)
   using Fn = Functions;
   fn_->num_inputs = Lookup<decltype(Fn::num_inputs)>(*lib_, "t3tune_adapter_num_inputs");
   fn_->num_rules = Lookup<decltype(Fn::num_rules)>(*lib_, "t3tune_adapter_num_rules");
+  fn_->num_consequents = Lookup<decltype(Fn::num_consequents)>(*lib_, "t3tune_adapter_num_consequents");
   fn_->fls = Lookup<decltype(Fn::fls)>(*lib_, "t3tune_adapter_fls");
   if (has_controller_) {
     fn_->init = Lookup<decltype(Fn::init)>(*lib_, "t3tune_adapter_init");
@@ -198,6 +202,7 @@ CompiledCCode::CompiledCCode(const CCode& code, const CToolchain& toolchain)
   }
   num_inputs_ = fn_->num_inputs();
   num_rules_ = fn_->num_rules();
+  num_consequents_ = fn_->num_consequents();
 }
 
 CompiledCCode::~CompiledCCode() = default;
@@ -218,8 +223,8 @@ void CompiledCCode::Init() {
 
 void CompiledCCode::SetState(const ControllerState& s) {
   RequireController();
-  if (s.wbar.size() != static_cast<size_t>(num_rules_) || s.wlow.size() != static_cast<size_t>(num_rules_)) {
-    throw std::invalid_argument("CompiledCCode::SetState: expected " + std::to_string(num_rules_) +
+  if (s.wbar.size() != static_cast<size_t>(num_consequents_) || s.wlow.size() != static_cast<size_t>(num_consequents_)) {
+    throw std::invalid_argument("CompiledCCode::SetState: expected " + std::to_string(num_consequents_) +
                                 " consequents, got " + std::to_string(s.wbar.size()));
   }
   const double scalars[7] = {s.uc, s.sigma1_prev, s.sigma1_dot, s.zeta_prev, s.e3_hat, s.u_prev[0], s.u_prev[1]};
@@ -229,8 +234,8 @@ void CompiledCCode::SetState(const ControllerState& s) {
 ControllerState CompiledCCode::GetState() const {
   RequireController();
   ControllerState s;
-  s.wbar.resize(static_cast<size_t>(num_rules_));
-  s.wlow.resize(static_cast<size_t>(num_rules_));
+  s.wbar.resize(static_cast<size_t>(num_consequents_));
+  s.wlow.resize(static_cast<size_t>(num_consequents_));
   double scalars[7];
   int started = 0;
   fn_->get_state(scalars, &started, s.wbar.data(), s.wlow.data());

@@ -48,7 +48,12 @@ std::string Header(const CEmitter& e, const ControllerConfig& c, const FlsLayout
        "   at run time (it is read only when the config saturates the inputs). */\n";
   s += "#define @P@_U_MAX_DEFAULT " + e.Real(c.u_max) + "\n\n";
   s += deploy_internal::FlsHeaderPart(e, layout);
-  s += R"C(#define @P@_NUM_RULES @P@_FLS_NUM_RULES
+  s += "#define @P@_NUM_RULES @P@_FLS_NUM_RULES\n";
+  s += "/* Numbers per consequent array (wbar, wlow and the regressor): one per rule, or @P@_FLS_RULE_TERMS per rule\n"
+       "   for first-order consequents (c0, then one slope per input; the adaptation moves every one). */\n";
+  s += std::string("#define @P@_NUM_CONSEQUENTS ") +
+       (layout.FirstOrder() ? "@P@_FLS_NUM_RULE_PARAMETERS" : "@P@_FLS_NUM_RULES") + "\n";
+  s += R"C(
 
 /* The reference at one instant (t3tune docs/definitions.md, section "Plant and reference"): zd, zd', ud, ud'. */
 typedef struct {
@@ -66,10 +71,10 @@ typedef struct {
   @P@_real zeta_prev;
   @P@_real e3_hat;      /* observer of e3 */
   @P@_real u_prev[2];   /* inputs currently applied */
-  @P@_real wbar[@P@_NUM_RULES]; /* adapted consequents (upper, lower) */
-  @P@_real wlow[@P@_NUM_RULES];
-  @P@_real xi_upper[@P@_NUM_RULES]; /* scratch: the FLS regressor of the current step */
-  @P@_real xi_lower[@P@_NUM_RULES];
+  @P@_real wbar[@P@_NUM_CONSEQUENTS]; /* adapted consequents (upper, lower) */
+  @P@_real wlow[@P@_NUM_CONSEQUENTS];
+  @P@_real xi_upper[@P@_NUM_CONSEQUENTS]; /* scratch: the FLS regressor of the current step */
+  @P@_real xi_lower[@P@_NUM_CONSEQUENTS];
   int started; /* 0 before the first step */
   @P@_real z_last[3];        /* the last finite measurement and reference, held when an input is not finite */
   @P@_reference ref_last;
@@ -149,8 +154,8 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
   s += Switch("TARGET_PLANT", c.estimator_target == EstimatorTarget::kPlant,
               std::string("estimator_target = ") + EstimatorTargetToString(c.estimator_target));
   s += "/* Initial consequents of the estimator (adapted online in @P@_state). */\n";
-  s += "static const @P@_real @P@_initial_upper_rules[@P@_NUM_RULES] = " + e.RealList(model.upper_rules) + ";\n";
-  s += "static const @P@_real @P@_initial_lower_rules[@P@_NUM_RULES] = " + e.RealList(model.lower_rules) + ";\n";
+  s += "static const @P@_real @P@_initial_upper_rules[@P@_NUM_CONSEQUENTS] = " + e.RealList(model.upper_rules) + ";\n";
+  s += "static const @P@_real @P@_initial_lower_rules[@P@_NUM_CONSEQUENTS] = " + e.RealList(model.lower_rules) + ";\n";
 
   std::string inputs;
   for (size_t i = 0; i < c.estimator.inputs.size(); ++i) {
@@ -167,11 +172,6 @@ std::string Implementation(const CEmitter& e, const ControllerConfig& c, const F
 CCode GenerateControllerC(const ControllerConfig& config, const CCodeOptions& options) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument("GenerateControllerC: " + why);
-  if (config.estimator.layout.FirstOrder()) {
-    throw std::invalid_argument(
-        "GenerateControllerC: an estimator with first-order consequents is not supported by the controller's C code "
-        "(export the model alone with GenerateFlsC)");
-  }
   if (config.compensator_normalised || config.tracking_target != TrackingTarget::kZero) {
     throw InputError("GenerateControllerC: compensator_normalised and tracking_target hold_manifold are not in the "
                      "C export yet");

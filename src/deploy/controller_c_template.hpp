@@ -50,7 +50,7 @@ void @P@_init(@P@_state* st) {
   st->started = 0;
   st->have_input = 0;
   st->u_max = @P@_U_MAX_DEFAULT;
-  for (l = 0; l < @P@_NUM_RULES; ++l) {
+  for (l = 0; l < @P@_NUM_CONSEQUENTS; ++l) {
     st->wbar[l] = @P@_initial_upper_rules[l];
     st->wlow[l] = @P@_initial_lower_rules[l];
     st->xi_upper[l] = st->xi_lower[l] = @P@_C(0.0);
@@ -211,7 +211,7 @@ int @P@_step(@P@_state* st, @P@_real t, const @P@_real z_in[3], const @P@_refere
     if (@P@_CFG_ADAPT_TRACKING_ERROR) s = pe3;
     k = g[@P@_G_MU] * s * ts;
     wmax = g[@P@_G_W_MAX];
-    for (l = 0; l < @P@_NUM_RULES; ++l) {
+    for (l = 0; l < @P@_NUM_CONSEQUENTS; ++l) {
       st->wbar[l] = @P@_clamp(st->wbar[l] + k * st->xi_upper[l], -wmax, wmax);
       st->wlow[l] = @P@_clamp(st->wlow[l] + k * st->xi_lower[l], -wmax, wmax);
     }

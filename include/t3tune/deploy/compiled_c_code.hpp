@@ -36,6 +36,8 @@ class CompiledCCode {
   const std::string& source_path() const { return source_path_; }
   int num_inputs() const { return num_inputs_; }
   int num_rules() const { return num_rules_; }
+  // Numbers per consequent array: num_rules(), or (inputs + 1) per rule for first-order consequents.
+  int num_consequents() const { return num_consequents_; }
   bool has_controller() const { return has_controller_; }
 
   // NAME_fls; the regressor pointers are both set or both null.
@@ -44,7 +46,7 @@ class CompiledCCode {
 
   // Controller code only (std::logic_error otherwise).
   void Init();                                // NAME_init
-  void SetState(const ControllerState& s);    // every field of ControllerState (wbar/wlow of num_rules())
+  void SetState(const ControllerState& s);    // every field of ControllerState (wbar/wlow of num_consequents())
   ControllerState GetState() const;
   ControllerOutput Step(const ControllerInput& in);  // NAME_step with its parts
   int last_status() const { return last_status_; }   // what NAME_step returned last (NAME_STATUS_* bits)
@@ -61,7 +63,7 @@ class CompiledCCode {
   std::unique_ptr<SharedObject> lib_;
   std::unique_ptr<Functions> fn_;
   std::string object_path_, source_path_;
-  int num_inputs_ = 0, num_rules_ = 0;
+  int num_inputs_ = 0, num_rules_ = 0, num_consequents_ = 0;
   bool has_controller_ = false;
   int last_status_ = 0;
 };
