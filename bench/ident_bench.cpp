@@ -12,12 +12,20 @@
 //
 // Selection mode: wall time of SelectModel (3 types x 4 MF counts {2, 3, 4, 5} x 3 regularisations
 // {1e-8, 1e-4, 1e-2} x 5 folds, equation error, `--max-iterations` per fit, default 10) on a 6 000-sample
-// log of the "smooth" synthetic robot and on a committed log (`--log`, default the case study's
-// variance-0.05 log), with 1 and 2 threads in the same run (same table bytes asserted), then a 20-model
-// bootstrap ensemble of the chosen candidate with 1 and 2 threads; also each candidate refitted on the whole
-// synthetic log and scored against F_true on a fresh log of the same robot, beside the chosen one.
+// log of the "smooth" synthetic robot, on a committed log (`--log`, default the case study's variance-0.05
+// log) and on the main job's 10 001-sample closed-loop robot log, with 1 thread and with 2 threads, the
+// latter both in the table's order (baseline) and largest group first (the default), alternating in the same
+// run; the candidate table's hash for each (they must be equal: same bytes). Then a 20-model bootstrap
+// ensemble of the chosen candidate with 1 and 2 threads; also each candidate refitted on the whole
+// synthetic log and scored against F_true on a fresh log of the same robot, beside the chosen one. The
+// table hashes also compare two builds (the least squares' sparse accumulation keeps every bit).
 //
 //   build-*/bench/ident_bench --selection [--log datasets/case_study_var0.05.csv] [--max-iterations 10]
+//
+// Selection-study mode (workflows/selection_study.hpp): on 3 synthetic robots x 5 data seeds, the chosen
+// candidate's RMSE vs F_true on a fresh log over the best candidate's, and the nesting contract of every refit.
+//
+//   build-*/bench/ident_bench --selection-study [--experiments 120] [--max-iterations 10] [--threads 2]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -35,6 +43,8 @@
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/ident/ident_data.hpp"
 #include "t3tune/ident/identify.hpp"
+#include "workflows/selection_study.hpp"
+#include "workflows/table2_experiment.hpp"
 
 namespace {
 
@@ -138,6 +148,28 @@ double TruthRmse(const FlsModel& m, const t3tune::IdentData& fresh) {
   return std::sqrt(sum / fresh.NumSamples());
 }
 
+// FNV-1a of a text: tables of two builds (or two schedules) compared by one printed number.
+unsigned long long Fnv(const std::string& text) {
+  unsigned long long h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+struct TimedSelection {
+  double seconds = 0.0;
+  t3tune::SelectionResult result;
+};
+
+TimedSelection TimeSelection(const t3tune::IdentData& d, t3tune::SelectionOptions o, int threads, bool largest_first) {
+  o.num_threads = threads;
+  o.largest_first = largest_first;
+  const auto start = std::chrono::steady_clock::now();
+  TimedSelection t;
+  t.result = t3tune::SelectModel(d, o);
+  t.seconds = WallSeconds(start);
+  return t;
+}
+
 int SelectionBench(const std::string& log_path, int max_iterations) {
   using namespace t3tune;
   DatasetOptions g;
@@ -148,27 +180,32 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
   g.seed = 2;
   const IdentLog fresh_log = ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot("smooth"))), "smooth fresh");
   const IdentLog committed = ReadIdentLog(log_path);
+  // The main job's robot log (10 s of the default closed loop at 1 ms: 10 001 rows), fitted in the plant frame.
+  const IdentLog robot = ParseIdentLog(FormatCsv(ClosedLoopIdentLog(1)), "closed-loop robot log");
   SelectionOptions o;
   o.base.max_iterations = max_iterations;
   std::printf("ident_bench --selection: %zu types x %zu MF counts x %zu regularisations x %d folds, %d iterations per fit\n",
               o.types.size(), o.mfs.size(), o.regularisations.size(), o.folds, max_iterations);
+  std::printf("  (table hash: FNV-1a of the candidate table without its seconds column)\n");
   SelectionResult chosen_on_synthetic;
-  for (const IdentLog* log : {&synthetic, &committed}) {
+  for (const IdentLog* log : {&synthetic, &committed, &robot}) {
     const IdentData d = PrepareIdentData(*log, o.base.inputs, o.base.differentiator, o.base.split);
-    std::string table[2];
-    for (int threads = 1; threads <= 2; ++threads) {
-      o.num_threads = threads;
-      const auto start = std::chrono::steady_clock::now();
-      const SelectionResult r = SelectModel(d, o);
-      const double wall = WallSeconds(start);
-      table[threads - 1] = WithoutLastColumn(r.TableCsv());
-      std::printf("  %-40s %5d samples, %d thread(s): %7.2f s wall (%ld fits), chosen %s (CV RMSE %.4f)\n",
-                  log->source.c_str(), d.NumSamples(), threads, wall, r.fits,
-                  r.candidates[static_cast<size_t>(r.chosen)].candidate.Name().c_str(),
-                  r.candidates[static_cast<size_t>(r.chosen)].mean_rmse);
-      if (log == &synthetic) chosen_on_synthetic = r;
-    }
-    std::printf("  tables for 1 and 2 threads %s\n", table[0] == table[1] ? "identical" : "DIFFER");
+    std::vector<unsigned long long> hashes;
+    // 1 thread: one run (the order does not matter). 2 threads: baseline and new alternate in the same run,
+    // so that both see the same machine load.
+    const TimedSelection one = TimeSelection(d, o, 1, true);
+    const TimedSelection base = TimeSelection(d, o, 2, false);
+    const TimedSelection fast = TimeSelection(d, o, 2, true);
+    for (const TimedSelection* t : {&one, &base, &fast}) hashes.push_back(Fnv(WithoutLastColumn(t->result.TableCsv())));
+    const SelectionResult& r = fast.result;
+    std::printf("  %-26s %5d samples: 1 thread %7.2f s; 2 threads: table order %7.2f s, largest first %7.2f s "
+                "(%.2fx); %ld fits, chosen %s (CV RMSE %.4f), table hash %016llx\n",
+                log->source.c_str(), d.NumSamples(), one.seconds, base.seconds, fast.seconds, base.seconds / fast.seconds,
+                r.fits, r.candidates[static_cast<size_t>(r.chosen)].candidate.Name().c_str(),
+                r.candidates[static_cast<size_t>(r.chosen)].mean_rmse, hashes.back());
+    if (log == &synthetic) chosen_on_synthetic = r;
+    const bool same = std::all_of(hashes.begin(), hashes.end(), [&](unsigned long long h) { return h == hashes[0]; });
+    std::printf("  tables for 1 and 2 threads, both orders: %s\n", same ? "identical" : "DIFFER");
   }
   // The choice on fresh data: every candidate refitted on the whole synthetic log, scored against F_true.
   const IdentData d = PrepareIdentData(synthetic, o.base.inputs, o.base.differentiator, o.base.split);
@@ -191,6 +228,7 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
   BootstrapOptions b;
   b.num_models = 20;
   IdentifyOptions fit = chosen_on_synthetic.chosen_options;
+  fit.num_threads = 1;
   for (int threads = 1; threads <= 2; ++threads) {
     b.num_threads = threads;
     const auto start = std::chrono::steady_clock::now();
@@ -202,7 +240,48 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
   return 0;
 }
 
+// The selection study (workflows/selection_study.hpp) at full size: 3 robots x 5 seeds, the selection's
+// default grid (3 types x 4 MF counts x 3 regularisations x 5 folds), logs of `experiments` x 0.5 s.
+int SelectionStudyBench(int experiments, int max_iterations, int threads) {
+  t3tune::SelectionStudyOptions o;
+  o.num_experiments = experiments;
+  o.selection.base.max_iterations = max_iterations;
+  o.selection.num_threads = threads;
+  std::printf("ident_bench --selection-study: %d experiments per log, default grid, %d iterations per fit, %d thread(s)\n",
+              experiments, max_iterations, threads);
+  const auto start = std::chrono::steady_clock::now();
+  double worst_ratio = 0.0, worst_increase = -1.0;
+  int within = 0, worse_stages = 0, n = 0;
+  for (const std::string& robot : o.robots) {
+    for (std::uint64_t seed : o.seeds) {
+      const t3tune::SelectionStudyRow r = t3tune::RunSelectionStudyOne(robot, seed, o);
+      std::printf("  %s\n", r.Format().c_str());
+      std::fflush(stdout);
+      worst_ratio = std::max(worst_ratio, r.Ratio());
+      worst_increase = std::max(worst_increase, r.worst_stage_train_increase);
+      worse_stages += r.stages_worse_than_start;
+      within += r.Ratio() <= 1.10 ? 1 : 0;
+      ++n;
+    }
+  }
+  std::printf("  within 10 %% of the best candidate: %d of %d (worst ratio %.3f); largest stage-to-stage training "
+              "increase %.3g; stages worse than their start on validation: %d; %.1f s\n",
+              within, n, worst_ratio, worst_increase, worse_stages, WallSeconds(start));
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--selection-study") == 0) {
+      int experiments = 120, iterations = 10, threads = 2;
+      for (int k = a + 1; k + 1 < argc; k += 2) {
+        if (std::strcmp(argv[k], "--experiments") == 0) experiments = std::atoi(argv[k + 1]);
+        if (std::strcmp(argv[k], "--max-iterations") == 0) iterations = std::atoi(argv[k + 1]);
+        if (std::strcmp(argv[k], "--threads") == 0) threads = std::atoi(argv[k + 1]);
+      }
+      return SelectionStudyBench(experiments, iterations, threads);
+    }
+  }
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--selection") == 0) {
       std::string log = std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv";

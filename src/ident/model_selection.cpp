@@ -198,9 +198,18 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
   }
   std::vector<IdentifySummary> summaries(tasks.size());
   std::vector<std::string> errors(tasks.size());
+  // Started largest group first (longest-processing-time order): the threads then end together instead of
+  // one thread fitting the biggest group's folds alone at the end. Results are stored by task index.
+  std::vector<size_t> run_order(tasks.size());
+  std::iota(run_order.begin(), run_order.end(), size_t{0});
+  if (o.largest_first) {
+    std::stable_sort(run_order.begin(), run_order.end(), [&](size_t a, size_t b) {
+      return groups[static_cast<size_t>(tasks[a].first)].parameters > groups[static_cast<size_t>(tasks[b].first)].parameters;
+    });
+  }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o.num_threads)
   for (long k = 0; k < static_cast<long>(tasks.size()); ++k) {
-    const size_t i = static_cast<size_t>(k);
+    const size_t i = run_order[static_cast<size_t>(k)];
     if (IsCancelled(o.base.cancel)) continue;  // thrown below, once the loop is done
     IdentifyOptions fit = CandidateOptions(o.base, groups[static_cast<size_t>(tasks[i].first)].top);
     fit.num_threads = 1;

@@ -19,8 +19,13 @@ struct VariableProjectionCost::Chunk {
   int begin = 0, end = 0;
   std::vector<int> row_start, index;  // sample s's nonzeros: index/value[row_start[s - begin] ...]
   std::vector<double> value;
-  Eigen::MatrixXd normal, cross;      // Phi^T Phi and Phi^T J_theta of the chunk
+  Eigen::MatrixXd normal, cross;      // Phi^T Phi (lower triangle) and Phi^T J_theta of the chunk
   Eigen::VectorXd rhs;                // Phi^T y
+  // Consequent indices some sample of the chunk touches (sorted), and a mask of them. A chunk's samples are
+  // contiguous in time, so they touch a fraction of the rules: the chunk's normal and cross entries outside
+  // touched x touched stay exactly 0, and are neither cleared nor summed (adding +0.0 changes no bits).
+  std::vector<int> touched;
+  std::vector<char> is_touched;
   FlsArrays<double> arrays;
   FlsWorkspace<double> ws;
   FlsRegressor<double> regressor;
@@ -56,9 +61,10 @@ VariableProjectionCost::VariableProjectionCost(const FlsParameterVector* pv, con
     auto chunk = std::make_unique<Chunk>(*pv, shape_derivatives);
     chunk->begin = static_cast<int>(static_cast<long>(count) * c / num_chunks);
     chunk->end = static_cast<int>(static_cast<long>(count) * (c + 1) / num_chunks);
-    chunk->normal.resize(p, p);
-    chunk->cross.resize(p, pv->ShapeSize());
+    chunk->normal = Eigen::MatrixXd::Zero(p, p);
+    chunk->cross = Eigen::MatrixXd::Zero(p, pv->ShapeSize());
     chunk->rhs.resize(p);
+    chunk->is_touched.assign(static_cast<size_t>(p), 0);
     state_->chunks.push_back(std::move(chunk));
   }
   state_->prior_normal = Eigen::MatrixXd::Zero(p, p);
@@ -80,7 +86,11 @@ bool VariableProjectionCost::Solve(const double* shape) const {
   for (int c = 0; c < num_chunks; ++c) {
     Chunk& ch = *st.chunks[static_cast<size_t>(c)];
     pv_->Map(shape, zero.data(), &ch.arrays);
-    ch.normal.setZero();
+    for (int j : ch.touched) {
+      for (int i : ch.touched) ch.normal(i, j) = 0.0;
+      ch.is_touched[static_cast<size_t>(j)] = 0;
+    }
+    ch.touched.clear();
     ch.rhs.setZero();
     ch.row_start.clear();
     ch.index.clear();
@@ -111,17 +121,35 @@ bool VariableProjectionCost::Solve(const double* shape) const {
       for (int a = first; a < last; ++a) {
         const double va = ch.value[static_cast<size_t>(a)];
         const int ia = ch.index[static_cast<size_t>(a)];
+        if (!ch.is_touched[static_cast<size_t>(ia)]) {
+          ch.is_touched[static_cast<size_t>(ia)] = 1;
+          ch.touched.push_back(ia);
+        }
         ch.rhs[ia] += va * y_[s];
-        for (int b = first; b < last; ++b) ch.normal(ia, ch.index[static_cast<size_t>(b)]) += va * ch.value[static_cast<size_t>(b)];
+        // Lower triangle only (the Cholesky factorisation reads no more): entry (ia, ib) with ib <= ia.
+        for (int b = first; b < last; ++b) {
+          const int ib = ch.index[static_cast<size_t>(b)];
+          if (ib <= ia) ch.normal(ia, ib) += va * ch.value[static_cast<size_t>(b)];
+        }
       }
     }
     ch.row_start.push_back(static_cast<int>(ch.index.size()));
+    std::sort(ch.touched.begin(), ch.touched.end());
   }
+  // The chunks summed in a fixed order over their touched entries (each entry's additions in chunk order,
+  // skipping only exact zeros): the same bits as summing the whole matrices, for any thread count.
   Eigen::MatrixXd normal = st.prior_normal;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
   for (const auto& ch : st.chunks) {
-    normal += ch->normal;
+    for (int j : ch->touched) {
+      for (int i : ch->touched) {
+        if (i >= j) normal(i, j) += ch->normal(i, j);
+      }
+    }
     rhs += ch->rhs;
+  }
+  for (int j = 1; j < p; ++j) {
+    for (int i = 0; i < j; ++i) normal(i, j) = normal(j, i);
   }
   st.llt.compute(normal);
   st.ok = st.llt.info() == Eigen::Success;
@@ -152,7 +180,7 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
     Chunk& ch = *st.chunks[static_cast<size_t>(c)];
     if (jac != nullptr) {
       ch.shape_rows.SetParameters(shape, w);
-      ch.cross.setZero();
+      for (int i : ch.touched) ch.cross.row(i).setZero();
     }
     const FlsParameters<double> pd = ch.arrays.View();
     for (int s = ch.begin; s < ch.end; ++s) {
@@ -183,7 +211,9 @@ bool VariableProjectionCost::Evaluate(double const* const* parameters, double* r
   }
   if (jac == nullptr) return true;
   Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(p, ns);
-  for (const auto& ch : st.chunks) cross += ch->cross;
+  for (const auto& ch : st.chunks) {
+    for (int i : ch->touched) cross.row(i) += ch->cross.row(i);
+  }
   const Eigen::MatrixXd g = st.llt.solve(cross);  // p x ns
 #pragma omp parallel for num_threads(num_threads_) schedule(dynamic, 1)
   for (int c = 0; c < num_chunks; ++c) {

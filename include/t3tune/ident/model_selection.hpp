@@ -22,8 +22,9 @@
 // skipped whole (its candidates are reported as not evaluated).
 // Choice: the lowest mean RMSE over the folds (ties: fewer parameters). The chosen candidate is then
 // refitted on the whole log with o.base (its split: validation blocks for the keep-the-better rule).
-// Threads: OpenMP over (group, fold) fits, each fit single-threaded; results are stored by index, so
-// the table and the model are the same bytes for any thread count (the seconds column differs).
+// Threads: OpenMP over (group, fold) fits, each fit single-threaded, started largest group first; results
+// are stored by index, so the table and the model are the same bytes for any thread count (the seconds
+// column differs).
 #pragma once
 
 #include <cstdint>
@@ -60,6 +61,9 @@ struct SelectionOptions {
   std::uint64_t seed = 1;   // block shuffle
   long max_fits = 0;        // budget in Levenberg-Marquardt fits; 0: no limit
   int num_threads = 1;
+  // Run the (group, fold) fits largest group first (false: in the table's order of parameter count, the
+  // benchmark's baseline). Either way the same bytes; only the wall time with several threads differs.
+  bool largest_first = true;
   bool IsValid(std::string* why) const;
 };
 
