@@ -5,8 +5,10 @@
 //   against F_true on a fresh log of the same plant (another seed): the chosen candidate's fresh RMSE is
 //   within 10 % of the best candidate's. (The chosen one has the lowest cross-validation RMSE by
 //   construction; this asks whether that choice holds on data the selection never saw.)
+// - On 3 synthetic robots x 5 seeds: the nesting contract on every candidate's refit (the 10 % choice
+//   ratios are printed, not asserted: they do not hold at that log size, docs/identification.md).
 // - Determinism: the candidate table (without its seconds column) and the model are the same bytes with 1
-//   and 2 threads.
+//   and 2 threads and with either order of starting the fits.
 // - Bad input, through the program: a log with fewer blocks than folds, a fold with no excitation: one
 //   line naming the log, exit 2, no file written.
 #include <gtest/gtest.h>
@@ -27,6 +29,7 @@
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
 #include "ident_test_support.hpp"
+#include "workflows/selection_study.hpp"
 
 namespace t3tune {
 namespace {
@@ -41,6 +44,8 @@ IdentLog RobotLog(const char* robot, std::uint64_t seed, int experiments) {
 }
 
 using ident_test::TruthRmse;
+
+constexpr int kStudyExperiments = 40;  // 0.5 s each: about 2 000 samples per log
 
 SelectionOptions SmallGrid() {
   SelectionOptions o;
@@ -143,6 +148,38 @@ TEST(IdentSelection, CaseStudyLogChoiceGeneralises) {
   EXPECT_LE(ratio, 1.10) << line;
 }
 
+// Robots of other shapes than the case study (workflows/selection_study.hpp): 3 synthetic robots (smooth,
+// with a saturation, with a product term) x 5 data seeds, 40 experiments (~2 000 samples) each, every
+// candidate of the small grid refitted on the whole log. Asserted: the nesting contract on every refit
+// (training RMSE T3 <= T2 <= T1 along the stages, no stage worse than its start on the validation blocks).
+// Printed, NOT asserted (it does not hold at this size, docs/identification.md): the chosen candidate's RMSE
+// over the best candidate's, on the refits' validation blocks and on a fresh log against F_true.
+// bench/ident_bench --selection-study runs the full grid on longer logs.
+TEST(IdentSelection, NestingHoldsOnEveryRefitOfThreeSyntheticRobotsOverFiveSeeds) {
+  SelectionStudyOptions o;
+  o.num_experiments = kStudyExperiments;
+  o.selection = SmallGrid();
+  o.selection.num_threads = 2;
+  int rows = 0, validation_within = 0, fresh_within = 0;
+  for (const std::string& robot : o.robots) {
+    for (std::uint64_t seed : o.seeds) {
+      const SelectionStudyRow r = RunSelectionStudyOne(robot, seed, o);
+      std::printf("%s\n", r.Format().c_str());
+      EXPECT_EQ(r.refits, 12) << r.Format();  // 3 types x 2 MF counts x 2 regularisations
+      // The embedding keeps the output up to the last bits of the type reduction (IdentNesting: 1e-12).
+      EXPECT_LE(r.worst_stage_train_increase, 1e-12) << r.Format();
+      EXPECT_EQ(r.stages_worse_than_start, 0) << r.Format();
+      validation_within += r.ValidationRatio() <= 1.10 ? 1 : 0;
+      fresh_within += r.Ratio() <= 1.10 ? 1 : 0;
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, 15);
+  std::printf("chosen within 10 %% of the best candidate: on the validation blocks in %d of %d logs, on the fresh "
+              "log vs F_true in %d of %d\n",
+              validation_within, rows, fresh_within, rows);
+}
+
 std::string WithoutLastColumn(const std::string& csv) {
   std::string out;
   size_t begin = 0;
@@ -169,6 +206,11 @@ TEST(IdentSelection, SameBytesForOneAndTwoThreads) {
   EXPECT_EQ(WithoutLastColumn(one.TableCsv()), WithoutLastColumn(two.TableCsv()));
   EXPECT_EQ(ModelToJson(one.model).dump(), ModelToJson(two.model).dump());
   EXPECT_EQ(one.fold_of_block, two.fold_of_block);
+  // The order the fits are started in (largest group first, or the table's) changes no byte either.
+  o.largest_first = false;
+  const SelectionResult table_order = SelectModel(d, o);
+  EXPECT_EQ(WithoutLastColumn(one.TableCsv()), WithoutLastColumn(table_order.TableCsv()));
+  EXPECT_EQ(ModelToJson(one.model).dump(), ModelToJson(table_order.model).dump());
   // Another seed deals the blocks differently.
   o.seed = 10;
   const SelectionResult other = SelectModel(d, o);

@@ -38,10 +38,13 @@ double ReturnedValidation(const IdentifySummary::Stage& s) {
 }  // namespace
 
 std::string SelectionStudyRow::Format() const {
-  char buf[320];
-  std::snprintf(buf, sizeof buf, "%-10s seed %2llu %5d samples: chosen %-24s fresh %.4f | best %-24s %.4f | ratio %.3f",
-                robot.c_str(), static_cast<unsigned long long>(seed), num_samples, chosen.c_str(), chosen_fresh_rmse,
-                best.c_str(), best_fresh_rmse, Ratio());
+  char buf[480];
+  std::snprintf(buf, sizeof buf,
+                "%-10s seed %2llu %5d samples: chosen %-24s | validation %.4f, best %-24s %.4f, ratio %.3f | "
+                "fresh vs F_true %.4f, best %-24s %.4f, ratio %.3f",
+                robot.c_str(), static_cast<unsigned long long>(seed), num_samples, chosen.c_str(),
+                chosen_validation_rmse, best_on_validation.c_str(), best_validation_rmse, ValidationRatio(),
+                chosen_fresh_rmse, best.c_str(), best_fresh_rmse, Ratio());
   return buf;
 }
 
@@ -57,7 +60,7 @@ SelectionStudyRow RunSelectionStudyOne(const std::string& robot, std::uint64_t s
   row.num_samples = d.NumSamples();
   row.chosen = r.candidates[static_cast<size_t>(r.chosen)].candidate.Name();
   row.chosen_cv_rmse = r.candidates[static_cast<size_t>(r.chosen)].mean_rmse;
-  row.best_fresh_rmse = HUGE_VAL;
+  row.best_fresh_rmse = row.best_validation_rmse = HUGE_VAL;
   for (size_t i = 0; i < r.candidates.size(); ++i) {
     if (!r.candidates[i].evaluated) continue;
     IdentifyOptions fit = CandidateOptions(so.base, r.candidates[i].candidate);
@@ -69,7 +72,14 @@ SelectionStudyRow RunSelectionStudyOne(const std::string& robot, std::uint64_t s
       row.best_fresh_rmse = rmse;
       row.best = r.candidates[i].candidate.Name();
     }
-    if (static_cast<int>(i) == r.chosen) row.chosen_fresh_rmse = rmse;
+    if (static_cast<int>(i) == r.chosen) {
+      row.chosen_fresh_rmse = rmse;
+      row.chosen_validation_rmse = s.validation_rmse;
+    }
+    if (s.validation_rmse < row.best_validation_rmse) {
+      row.best_validation_rmse = s.validation_rmse;
+      row.best_on_validation = r.candidates[i].candidate.Name();
+    }
     for (size_t k = 0; k < s.stages.size(); ++k) {
       const IdentifySummary::Stage& st = s.stages[k];
       if (k > 0) {

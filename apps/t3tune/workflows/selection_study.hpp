@@ -2,7 +2,8 @@
 // (dataset_generator.hpp: smooth, with a saturation, with a product term) and data seed: a log of that
 // robot, SelectModel on it, then EVERY candidate refitted on the whole log (CandidateOptions, as the chosen
 // one is) and scored against F_true on a fresh log of the same robot (seed + 1000): the chosen candidate's
-// fresh RMSE over the best fresh RMSE of all candidates tried. Also the nesting contract on every refit:
+// fresh RMSE over the best fresh RMSE of all candidates tried; and likewise on the refits' validation
+// blocks (against y; blocks no refit trained on). Also the nesting contract on every refit:
 // training RMSE T3 <= T2 <= T1 along its stages, and no stage worse on the validation blocks than its start.
 //
 //   SelectionStudyOptions o;              // 3 robots x seeds 1-5, 40 experiments each, selection's defaults
@@ -36,6 +37,11 @@ struct SelectionStudyRow {
   double chosen_cv_rmse = 0.0;            // the selection's cross-validation RMSE of its choice
   double chosen_fresh_rmse = 0.0, best_fresh_rmse = 0.0;  // vs F_true on the fresh log
   double Ratio() const { return chosen_fresh_rmse / best_fresh_rmse; }
+  // The same on the refits' own validation blocks (IdentifyOptions::split, held out of every refit): the
+  // chosen candidate's RMSE vs y there over the lowest of all candidates.
+  std::string best_on_validation;
+  double chosen_validation_rmse = 0.0, best_validation_rmse = 0.0;
+  double ValidationRatio() const { return chosen_validation_rmse / best_validation_rmse; }
   // Nesting over every refit: the largest relative training increase from one stage to the next (<= 0 when
   // T3 <= T2 <= T1 holds; the embedding keeps the output to ~1e-15), and the number of stages that returned
   // a model worse on the validation blocks than their start (0 when the keep-the-better rule holds).
