@@ -94,8 +94,12 @@ endif()
 set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
   PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(T3TUNE_FUZZ)
-  # Clang has no function multiversioning for x86-64-v3/v4: the portable evaluator (the #else branch).
-  set_property(SOURCE src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp APPEND PROPERTY COMPILE_OPTIONS -U__ELF__)
+  # Clang 14 has no __builtin_cpu_supports("x86-64-v3"/"x86-64-v4"): the fuzz build compiles only the portable
+  # evaluator (the #else branches). The backend table (evaluator_backend.cpp) takes the same branch, so it
+  # offers the portable backend only ("auto" = portable) and refuses avx2 / avx512 instead of naming a kernel
+  # that is not compiled.
+  set_property(SOURCE src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp src/fuzzy/evaluator_backend.cpp
+    APPEND PROPERTY COMPILE_OPTIONS -U__ELF__)
 endif()
 target_compile_definitions(t3tune PUBLIC T3TUNE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(t3tune PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
