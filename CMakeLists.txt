@@ -91,8 +91,11 @@ if(T3TUNE_FUZZ)
 endif()
 # The vectorised evaluator: with errno semantics GCC turns every sqrt into a scalar call behind a check (the
 # evaluator's arguments are never negative, and nothing reads errno). Results are the same bits.
+# -ffp-contract=off: the compiler fuses no multiply-add on its own (it would where a backend's instruction set
+# has FMA, and differently at -O0 / -Og), so every backend and build type rounds the same operations: the
+# fused ones are explicit (src/fuzzy/poly_math.hpp). docs/evaluator.md#backends.
 set_source_files_properties(src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp
-  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 if(T3TUNE_FUZZ)
   # Clang has no function multiversioning for x86-64-v3/v4: the portable evaluator (the #else branch).
   set_property(SOURCE src/fuzzy/fls_evaluator.cpp src/fuzzy/batch_math.cpp APPEND PROPERTY COMPILE_OPTIONS -U__ELF__)

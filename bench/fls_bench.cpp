@@ -1,5 +1,6 @@
 // Nanoseconds per FLS evaluation (issue 2): T1, T2, T3 (K = 3) on a 2-input 5x5 and a 3-input 5x5x5 grid,
-// the regressor, T1 / T2 on two inputs forced through the general kernel, a plain generic loop (every MF,
+// the regressor, T1 / T2 on two inputs forced through the general kernel, the evaluation under each evaluator
+// backend this CPU runs (backend/NAME/..., same bits, ratio to portable), a plain generic loop (every MF,
 // every rule, std::pow) and, when Debian's libfuzzylite-dev is present, a fuzzylite Takagi-Sugeno engine of
 // the T1 grid. All baselines run in the same process on the same
 // points; the table at the end prints the ratios.
@@ -27,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "t3tune/fuzzy/evaluator_backend.hpp"
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/fuzzy/fls_model.hpp"
 
@@ -220,6 +222,14 @@ void BM_GeneralKernel(benchmark::State& state, FlsType type, int num_inputs) {
   });
 }
 
+// BM_Evaluator under one backend (the process-wide choice, restored afterwards: cases run one at a time).
+void BM_Backend(benchmark::State& state, const std::string& backend, FlsType type, int num_inputs) {
+  const std::string before = ActiveEvaluatorBackend();
+  SetEvaluatorBackend(backend);
+  BM_Evaluator(state, type, num_inputs);
+  SetEvaluatorBackend(before);
+}
+
 void BM_GenericLoop(benchmark::State& state, FlsType type, int num_inputs) {
   const FlsModel m = BenchModel(type, num_inputs);
   GenericLoop loop(m);
@@ -289,6 +299,18 @@ void PrintRatios(const std::map<std::string, double>& ns) {
       }
     }
   }
+  std::printf("\n%-30s %10s %16s\n", "backend (auto = evaluate)", "ns/eval", "portable /");
+  for (int n : {2, 3}) {
+    const std::string grid = n == 2 ? "5x5" : "5x5x5";
+    for (const char* t : {"t1", "t2", "t3"}) {
+      const auto portable = ns.find(std::string("backend/portable/") + t + "/" + grid);
+      for (const std::string& b : EvaluatorBackendNames()) {
+        const auto it = ns.find("backend/" + b + "/" + t + "/" + grid);
+        if (it == ns.end() || portable == ns.end()) continue;
+        std::printf("%-30s %10.1f %16.2f\n", it->first.c_str(), it->second, portable->second / it->second);
+      }
+    }
+  }
 }
 
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -305,6 +327,11 @@ void RegisterAll() {
       add("evaluate+regressor" + suffix, BM_EvaluatorRegressor, type, n);
       add("generic_loop" + suffix, BM_GenericLoop, type, n);
       if (n == 2 && type != FlsType::kT3) add("general_kernel" + suffix, BM_GeneralKernel, type, n);
+      for (const std::string& b : EvaluatorBackendNames()) {
+        if (!EvaluatorBackendSupported(b)) continue;
+        benchmark::RegisterBenchmark(("backend/" + b + suffix).c_str(), BM_Backend, b, type, n)
+            ->ComputeStatistics("min", Min);
+      }
     }
 #ifdef T3TUNE_HAVE_FUZZYLITE
     add("fuzzylite/t1/" + grid, BM_Fuzzylite, FlsType::kT1, n);

@@ -44,10 +44,10 @@ endif()
 
 # The evaluator and closed-loop tests once more per evaluator backend (include/t3tune/fuzzy/evaluator_backend.hpp),
 # forced through T3TUNE_EVALUATOR_BACKEND. A backend this CPU cannot run makes the binary print why and exit 77
-# (tests/evaluator_backend_test.cpp): ctest reports a skip. (The cross-backend comparison runs every backend
-# itself, so it runs once, in the main list.)
+# (tests/evaluator_backend_test.cpp): ctest reports a skip. (The cross-backend comparisons run every backend
+# themselves, so they run once, in the main list.)
 set(T3TUNE_BACKEND_TEST_FILTER
-  "EvaluatorBackend*:Membership*:UnitPower*:BatchMath*:FlsEvaluator*:FlsModel*:EvalCommand*:ClosedLoop*:SimulateCommand*:PaperFactorial*:-EvaluatorBackend.SimulateAndTune*")
+  "EvaluatorBackend*:Membership*:UnitPower*:BatchMath*:FlsEvaluator*:FlsModel*:EvalCommand*:ClosedLoop*:SimulateCommand*:PaperFactorial*:-EvaluatorBackend.SimulateAndTune*:EvaluatorBackend.EveryBackendGives*:EvaluatorBackend.BatchKernelsGive*")
 foreach(backend portable avx2 avx512)
   add_test(NAME evaluator_backend_${backend} COMMAND t3tune_tests --gtest_filter=${T3TUNE_BACKEND_TEST_FILTER})
   set_tests_properties(evaluator_backend_${backend} PROPERTIES

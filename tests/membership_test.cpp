@@ -177,10 +177,10 @@ TEST(UnitPower, PlanReusesPowers) {
   EXPECT_EQ(UnitPowerPlan({2.0, 3.0, 8.0, 0.5, 0.25}).NumExp(), 0);  // products and square roots only
 }
 
-// The AVX-512 evaluator's direct route for the plan's exp ops (UnitPowSeries) against std::pow: relative
-// 2e-15 (18 ulp; measured at most 8) over (0, 1], subnormals included, and exactly 1 at d == 1.
+// The double evaluator's direct route for the plan's exp ops (UnitPowSeries, the active backend's version)
+// against std::pow: relative 2e-15 (18 ulp; measured at most 8) over (0, 1], subnormals included, and exactly
+// 1 at d == 1.
 TEST(UnitPowSeries, DirectPowerMatchesPow) {
-  if (!BatchPowSeriesIsDirect()) GTEST_SKIP() << "no AVX-512 on this CPU: BatchPowSeries is std::pow here";
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> d = {1.0, 0.5, 0.25, 1.0 - 0x1p-53, 0x1p-1022, 1e-310, 5e-324, 1e-300, 1e-8};

@@ -33,9 +33,9 @@ TEST(PaperFactorial, WhatMakesThePaperPresetDiverge) {
   for (int k : {7, 15, 23, 31}) EXPECT_NEAR(r.runs[static_cast<size_t>(k)].tracking_rmse, 2.20, 0.01) << k;
   const std::string not_documented = testing::WhyNotTheDocumentedBuild();
   if (!not_documented.empty()) {
-    // The runs at the edge of the divergence bound cross it or not by the last bits (measured in a Release
-    // build: the portable backend finishes runs 10 and 24 with RMSE 28 and 663, avx2 neither, avx512 run 10
-    // with 1092).
+    // The runs at the edge of the divergence bound cross it or not by the last bits (measured with the
+    // evaluator's earlier, per-backend roundings: runs 10 and 24 finished with RMSE 28 and 663, or neither,
+    // or run 10 with 1092).
     std::printf("which runs cross the divergence bound not compared: %s\n", not_documented.c_str());
     return;
   }

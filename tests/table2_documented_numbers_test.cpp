@@ -44,7 +44,7 @@ TEST(Table2DocumentedNumbers, CellsRankingsAndSignificance) {
   // In every build: 20 seeds per cell, none diverged, the tracking means and T1's estimation means inside the
   // documented 95 % intervals, and T3 the same model as T2 (its nested fit keeps its T2 start: p = 1). The T2
   // fit (Ceres from the fitted T1) is not robust to the last bits: with other bits it ends in another local
-  // minimum (measured in a Release build with the portable backend: T2 estimation mean 0.2013 instead of
+  // minimum (measured with the evaluator's earlier portable roundings: T2 estimation mean 0.2013 instead of
   // 0.1146 without noise, 1.5993 instead of 3.4498 at measurement noise 1e-6), so T2's numbers and the
   // rankings that rest on them are asserted in the documented build only (documented_build.hpp).
   const std::string not_documented = testing::WhyNotTheDocumentedBuild();

@@ -48,18 +48,12 @@ T3TUNE_AVX512 double SumInOrder(__m512d v, int count) {
   return s;
 }
 
-// a + round(b * c): the general kernel's D_upper + D_lower. Written as `a + b * c`, GCC contracts it into one
-// FMA (other bits); it does not contract the SSE builtins.
-T3TUNE_AVX512 double AddRoundedProduct(double a, double b, double c) {
-  return _mm_cvtsd_f64(_mm_add_sd(_mm_set_sd(a), _mm_mul_sd(_mm_set_sd(b), _mm_set_sd(c))));
-}
 
 // sum_j0 m0[j0] * (sum_j1 m1[j1] * rules[j0 * n1 + j1]) over the spanned rules (active0 x active1), each sum
 // left to right as the general kernel's rule walk does: the inner sums for all j0 at once (lane j0, rules
 // gathered by column), the outer one in order. Only spanned rules are read (a non-finite consequent elsewhere,
 // e.g. mid-adaptation, must not reach y, as in the general kernel); the others count as 0.
-// Written `acc + a * b` like the general kernel, so that the compiler contracts both into FMAs or neither
-// (it does at -O2, not at -O0).
+// Fused multiply-adds where the general kernel has them (PolyBatchMath::MulAdd).
 T3TUNE_AVX512 double DenseNumerator(__m512d m0, __m512d m1, const double* rules, int n0, int n1, __mmask8 active0,
                                     __mmask8 active1) {
   const __mmask8 lanes0 = static_cast<__mmask8>((1u << n0) - 1);
@@ -72,16 +66,15 @@ T3TUNE_AVX512 double DenseNumerator(__m512d m0, __m512d m1, const double* rules,
     const __m512d column = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes0,
                                                     _mm256_add_epi32(row_start, _mm256_set1_epi32(j1)), rules, 8);
     const __mmask8 spanned = (active1 >> j1) & 1 ? active0 : 0;
-    t = t + _mm512_set1_pd(m1a[j1]) * _mm512_maskz_mov_pd(spanned, column);
+    t = _mm512_fmadd_pd(_mm512_set1_pd(m1a[j1]), _mm512_maskz_mov_pd(spanned, column), t);
   }
   alignas(64) double m0a[kDenseTwoInputLanes], ta[kDenseTwoInputLanes];
   _mm512_store_pd(m0a, m0);
   _mm512_store_pd(ta, t);
   double acc = 0.0;
   for (int j0 = 0; j0 < n0; ++j0) {
-    acc += m0a[j0] * ta[j0];
-    // Keeps this loop scalar, as the general kernel's is: GCC vectorises it otherwise, rounding the products
-    // apart from the sums (other bits).
+    acc = __builtin_fma(m0a[j0], ta[j0], acc);
+    // Keeps this loop scalar (an in-order chain, like the general kernel's).
     __asm__("" : "+v"(acc));
   }
   return acc;
@@ -133,7 +126,7 @@ __attribute__((target("arch=x86-64-v4"), noinline)) inline double EvaluateDenseT
   double num = DenseNumerator(up0, up1, p.upper_rules, n0, n1, active_up0, active_up1);
   if (use_lower) {
     const double l0 = SumInOrder(lo0, n0), l1 = SumInOrder(lo1, n1);
-    den = AddRoundedProduct(den, l0, l1);
+    den += l0 * l1;  // the general kernel's D_upper + D_lower: two roundings
     num += DenseNumerator(lo0, lo1, p.lower_rules, n0, n1, active_lo0, active_lo1);
   }
   // A zero denominator happens only by underflow here (every active MF has U > 0): y = 0.

@@ -1,9 +1,7 @@
-// The public double batches BatchLog / BatchExp / BatchPowSeries (unit_power.hpp): the vectorised kernels of
-// poly_math.hpp compiled for AVX2 + FMA (x86-64-v3) and AVX-512 (x86-64-v4), and avx512_math.hpp's direct
-// power for AVX-512, the C library for the portable backend; the active evaluator backend picks
-// (evaluator_backend.hpp). (The evaluator inlines the same kernels, see fls_evaluator.cpp.)
-#include <cmath>
-
+// The public double batches BatchLog / BatchExp / BatchPowSeries (unit_power.hpp): the kernels of poly_math.hpp
+// compiled for plain x86-64, AVX2 + FMA (x86-64-v3) and AVX-512 (x86-64-v4, with avx512_math.hpp's register
+// power); the active evaluator backend picks (evaluator_backend.hpp). Same bits on every backend (the
+// evaluator inlines the same kernels, see fls_evaluator.cpp).
 #include "avx512_math.hpp"
 #include "evaluator_backend_internal.hpp"
 #include "poly_math.hpp"
@@ -15,45 +13,50 @@ namespace {
 using Batch = void (*)(const double* in, int count, double* out);
 using PowBatch = void (*)(const UnitPowSeries& s, const double* d, int count, double* out);
 
-void StdLog(const double* in, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::log(in[i]);
+// `flatten`: each version inlines the kernels compiled for its own instruction set.
+__attribute__((flatten)) void LogPortable(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Log(in, count, out);
 }
-void StdExp(const double* in, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::exp(in[i]);
+__attribute__((flatten)) void ExpPortable(const double* in, int count, double* out) {
+  poly_math::PolyBatchMath::Exp(in, count, out);
 }
-void StdPow(const UnitPowSeries& s, const double* d, int count, double* out) {
-  for (int i = 0; i < count; ++i) out[i] = std::pow(d[i], s.p);
+__attribute__((flatten)) void PowPortable(const UnitPowSeries& s, const double* d, int count, double* out) {
+  poly_math::PolyBatchMath::Pow(d, count, s, out);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
 
-__attribute__((target("arch=x86-64-v3"))) void LogAvx2(const double* in, int count, double* out) {
+__attribute__((target("arch=x86-64-v3"), flatten)) void LogAvx2(const double* in, int count, double* out) {
   poly_math::PolyBatchMath::Log(in, count, out);
 }
-__attribute__((target("arch=x86-64-v4"))) void LogAvx512(const double* in, int count, double* out) {
+__attribute__((target("arch=x86-64-v4"), flatten)) void LogAvx512(const double* in, int count, double* out) {
   poly_math::PolyBatchMath::Log(in, count, out);
 }
-__attribute__((target("arch=x86-64-v3"))) void ExpAvx2(const double* in, int count, double* out) {
+__attribute__((target("arch=x86-64-v3"), flatten)) void ExpAvx2(const double* in, int count, double* out) {
   poly_math::PolyBatchMath::Exp(in, count, out);
 }
-__attribute__((target("arch=x86-64-v4"))) void ExpAvx512(const double* in, int count, double* out) {
+__attribute__((target("arch=x86-64-v4"), flatten)) void ExpAvx512(const double* in, int count, double* out) {
   poly_math::PolyBatchMath::Exp(in, count, out);
 }
-__attribute__((target("arch=x86-64-v4"))) void PowAvx512(const UnitPowSeries& s, const double* d, int count,
-                                                         double* out) {
+__attribute__((target("arch=x86-64-v3"), flatten)) void PowAvx2(const UnitPowSeries& s, const double* d, int count,
+                                                                double* out) {
+  poly_math::PolyBatchMath::Pow(d, count, s, out);
+}
+__attribute__((target("arch=x86-64-v4"), flatten)) void PowAvx512(const UnitPowSeries& s, const double* d, int count,
+                                                                  double* out) {
   poly_math::Avx512BatchMath::Pow(d, count, s, out);
 }
 
 // Indexed by fuzzy_internal::BackendIndex.
-constexpr Batch kLog[fuzzy_internal::kNumBackends] = {StdLog, LogAvx2, LogAvx512};
-constexpr Batch kExp[fuzzy_internal::kNumBackends] = {StdExp, ExpAvx2, ExpAvx512};
-constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {StdPow, StdPow, PowAvx512};
+constexpr Batch kLog[fuzzy_internal::kNumBackends] = {LogPortable, LogAvx2, LogAvx512};
+constexpr Batch kExp[fuzzy_internal::kNumBackends] = {ExpPortable, ExpAvx2, ExpAvx512};
+constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {PowPortable, PowAvx2, PowAvx512};
 
 #else
 
-constexpr Batch kLog[fuzzy_internal::kNumBackends] = {StdLog, StdLog, StdLog};
-constexpr Batch kExp[fuzzy_internal::kNumBackends] = {StdExp, StdExp, StdExp};
-constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {StdPow, StdPow, StdPow};
+constexpr Batch kLog[fuzzy_internal::kNumBackends] = {LogPortable, LogPortable, LogPortable};
+constexpr Batch kExp[fuzzy_internal::kNumBackends] = {ExpPortable, ExpPortable, ExpPortable};
+constexpr PowBatch kPow[fuzzy_internal::kNumBackends] = {PowPortable, PowPortable, PowPortable};
 
 #endif
 
@@ -64,6 +67,5 @@ void BatchExp(const double* in, int count, double* out) { kExp[fuzzy_internal::A
 void BatchPowSeries(const UnitPowSeries& series, const double* d, int count, double* out) {
   kPow[fuzzy_internal::ActiveBackend()](series, d, count, out);
 }
-bool BatchPowSeriesIsDirect() { return fuzzy_internal::ActiveBackend() == fuzzy_internal::kAvx512Backend; }
 
 }  // namespace t3tune

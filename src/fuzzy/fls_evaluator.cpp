@@ -1,8 +1,10 @@
-// The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double and compiled
-// three times, one function per backend (include/t3tune/fuzzy/evaluator_backend.hpp): plain x86-64 with the C
-// library's log/exp, AVX2 + FMA with the vectorised kernels of poly_math.hpp, AVX-512 with those and the
-// direct powers of avx512_math.hpp, and there T1 / T2 on two inputs take the dense kernel of
-// avx512_dense_two_input.hpp (same bits as the general one). Each call goes through the active backend's
+// The double evaluator: the one templated kernel of fls_evaluator.hpp, instantiated for double with
+// poly_math.hpp's kernels and compiled three times, one function per backend
+// (include/t3tune/fuzzy/evaluator_backend.hpp): plain x86-64 (fused multiply-adds through the C library's
+// fma()), AVX2 + FMA, AVX-512 with the register versions of avx512_math.hpp, and there T1 / T2 on two inputs
+// take the dense kernel of avx512_dense_two_input.hpp. All of them perform the same IEEE operations in the
+// same order (this file is compiled with -ffp-contract=off: only the explicit fused multiply-adds are fused),
+// so every backend gives the same bits. Each call goes through the active backend's
 // entry of a table (one relaxed atomic load and an indirect call, as GCC's load-time multiversioning did).
 // `flatten` inlines the whole kernel into each version, so every loop in it is compiled for the same vector
 // width (mixing widths between a writer and the next reader made stores fail to forward and cost more than
@@ -24,7 +26,7 @@ using Compactor = bool (*)(const double*, const double*, const double*, const in
 __attribute__((flatten)) double EvaluatePortable(const FlsLayout& layout, const FlsParameters<double>& p,
                                                  const double* x, FlsWorkspace<double>* ws,
                                                  FlsRegressor<double>* regressor, bool) {
-  return fls_internal::EvaluateFlsWith<double, StdBatchMath>(layout, p, x, ws, regressor);
+  return fls_internal::EvaluateFlsWith<double, poly_math::PolyBatchMath>(layout, p, x, ws, regressor);
 }
 
 bool NoCompaction(const double*, const double*, const double*, const int*, double*, double*, int*, int*) {
@@ -44,8 +46,8 @@ __attribute__((target("arch=x86-64-v4"), flatten)) double EvaluateAvx512(const F
                                                                          const double* x, FlsWorkspace<double>* ws,
                                                                          FlsRegressor<double>* regressor,
                                                                          bool general_only) {
-  // The dense kernel's bits equal the general kernel's only while both round the same operations (see its
-  // header); DenseTwoInputKernelGivesTheGeneralKernelsBits guards that.
+  // The dense kernel rounds the general kernel's operations (see its header);
+  // DenseTwoInputKernelGivesTheGeneralKernelsBits guards that.
   if (!general_only && fls_internal::IsDenseTwoInput(layout)) {
     return fls_internal::EvaluateDenseTwoInput(layout, p, x, ws, regressor);
   }
@@ -76,7 +78,7 @@ constexpr Compactor kCompactors[fuzzy_internal::kNumBackends] = {NoCompaction, N
 
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor) {
-  // First-order consequents take the portable path (fls_evaluator.hpp), not the SIMD backends.
+  // First-order consequents take one path compiled for plain x86-64 on every backend (fls_evaluator.hpp).
   if (layout.FirstOrder()) return fls_internal::EvaluateFirstOrder<double, StdBatchMath>(layout, p, x, ws, regressor);
   return kEvaluators[fuzzy_internal::ActiveBackend()](layout, p, x, ws, regressor, false);
 }

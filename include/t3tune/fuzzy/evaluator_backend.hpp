@@ -2,15 +2,15 @@
 // compiled once per instruction set (src/fuzzy/fls_evaluator.cpp, batch_math.cpp), and one of them is active
 // for the whole process.
 //
-//   portable  baseline x86-64 (SSE2), the C library's log / exp / pow. Runs on every CPU.
-//   avx2      x86-64-v3 (AVX2 + FMA): vectorised polynomial log / exp (src/fuzzy/poly_math.hpp).
-//   avx512    x86-64-v4 (AVX-512): those, direct powers (avx512_math.hpp) and the dense two-input kernel.
+//   portable  baseline x86-64 (SSE2); fused multiply-adds through the C library's fma(). Runs on every CPU.
+//   avx2      x86-64-v3 (AVX2 + FMA): the same kernels vectorised 4 lanes wide.
+//   avx512    x86-64-v4 (AVX-512): 8 lanes, the direct power in AVX-512 instructions, the register
+//             compaction and the dense two-input kernel.
 //   auto      the fastest one this CPU runs (avx512, else avx2, else portable).
 //
-// The backends do NOT give the same bits: they round log / exp / pow differently and the compiler contracts
-// multiply-adds into FMAs only where the CPU has them, so a closed loop's trajectory differs in the last bits
-// and, through the switching control, visibly later (docs/evaluator.md#backends has the measured differences).
-// Pick one explicitly to reproduce results computed on another CPU.
+// Every backend gives the same bits: they perform the same IEEE operations in the same order (the same
+// polynomial log / exp / pow, each fused multiply-add explicit, nothing contracted by the compiler;
+// docs/evaluator.md#backends). The choice changes speed only.
 //
 // The choice: the environment variable T3TUNE_EVALUATOR_BACKEND (read at the first evaluation, or by
 // ActiveEvaluatorBackend()), or SetEvaluatorBackend() (takes effect for evaluations that start afterwards; call

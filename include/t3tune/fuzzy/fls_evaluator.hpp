@@ -18,7 +18,7 @@
 // ignores the lower arrays and computes the upper footprint once: with wl == wu and wlow == wbar the definition
 // formula reduces to sum Ubar wbar / sum Ubar. One kernel (EvaluateKernel) does all of it for any scalar; for
 // double it is instantiated with the level count fixed (1, 2, 4 or 8 lanes, padded with zero memberships) and
-// compiled for AVX2 / AVX-512 with vectorised log and exp (fls_evaluator.cpp); Jets use the general kernel.
+// compiled once per backend, with the same bits on each (fls_evaluator.cpp); Jets use the general kernel.
 // On AVX-512, T1 / T2 on two inputs of at most 8 MFs each take a dense kernel instead (same bits).
 // docs/evaluator.md has the measured costs.
 //
@@ -508,7 +508,11 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   sums(up);
   if (use_lower) sums(lo);
 
-  // 3. Numerators per level: sum over the spanned rules of firing * consequent.
+  // 3. Numerators per level: sum over the spanned rules of firing * consequent. Up to two inputs the walk's
+  //    multiply-adds are fused (Math::MulAdd), with three or more they round twice: the operations the
+  //    AVX-512 build performed when the committed numbers were computed (its recursion over inputs was not
+  //    inlined, so compiled without FMA), kept on every backend so that those numbers did not move.
+  const bool fused_walk = n <= 2;
   // When kLevels == 0: [ones | t | num | gain] here; stage 4 reuses the first three for den, num_total and
   // den_lower once the rule walks are done.
   T* dyn = ws->level_scratch_.data();
@@ -539,9 +543,9 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
           for (int s = 0; s < last_count; ++s) {
             const T w = rules[base + last_index[s]];
             const T* v = last_value + s * kLevels;
-            for (int q = 0; q < kLevels; ++q) tl[q] += v[q] * w;
+            for (int q = 0; q < kLevels; ++q) tl[q] = Math::MulAdd(v[q], w, tl[q]);
           }
-          for (int q = 0; q < kLevels; ++q) acc[q] += value[s0 * kLevels + q] * tl[q];
+          for (int q = 0; q < kLevels; ++q) acc[q] = Math::MulAdd(value[s0 * kLevels + q], tl[q], acc[q]);
         }
         for (int q = 0; q < kLevels; ++q) side.numerator[static_cast<size_t>(q)] = acc[q];
         return;
@@ -552,9 +556,17 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       for (int s = 0; s < last_count; ++s) {
         const T& w = rules[base + last_index[s]];
         const T* v = last_value + s * nq;
-        for (int q = 0; q < nq; ++q) t[q] += v[q] * w;
+        if (fused_walk) {
+          for (int q = 0; q < nq; ++q) t[q] = Math::MulAdd(v[q], w, t[q]);
+        } else {
+          for (int q = 0; q < nq; ++q) t[q] += v[q] * w;
+        }
       }
-      for (int q = 0; q < nq; ++q) num[q] += prefix[q] * t[q];
+      if (fused_walk) {
+        for (int q = 0; q < nq; ++q) num[q] = Math::MulAdd(prefix[q], t[q], num[q]);
+      } else {
+        for (int q = 0; q < nq; ++q) num[q] += prefix[q] * t[q];
+      }
     };
     ForEachRulePrefix<T, kLevels>(0, n, nq, rule_stride, side, ones, 0, ws->prefix_.data(), visit);
     for (int q = 0; q < nq; ++q) side.numerator[static_cast<size_t>(q)] = num[q];
@@ -599,7 +611,7 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
   T y = T(0.0);
   for (int q = 0; q < nr; ++q) {
     zero_denominator = zero_denominator || den[q] == T(0.0);
-    y += gain[q] * num_total[q];
+    y = Math::MulAdd(gain[q], num_total[q], y);
   }
   if (zero_denominator) ++ws->zero_denominators;
   // T1: the tied lower half doubles both sums; the regressor splits dy/dw evenly between the two halves.
@@ -618,8 +630,14 @@ T EvaluateKernel(const FlsLayout& layout, const FlsParameters<T>& p, const T* x,
       auto visit = [&](int base, const T* prefix) {
         for (int s = 0; s < last_count; ++s) {
           const T* v = last_value + s * nq;
-          T xi = prefix[0] * v[0];
-          for (int q = 1; q < nq; ++q) xi += prefix[q] * v[q];
+          T xi;
+          if (fused_walk) {  // prefix[0] v[0] + prefix[1] v[1] fused, then each further lane fused in order
+            xi = nq == 1 ? prefix[0] * v[0] : Math::MulAdd(prefix[0], v[0], prefix[1] * v[1]);
+            for (int q = 2; q < nq; ++q) xi = Math::MulAdd(prefix[q], v[q], xi);
+          } else {
+            xi = prefix[0] * v[0];
+            for (int q = 1; q < nq; ++q) xi += prefix[q] * v[q];
+          }
           out[base + last_index[s]] = xi;
         }
       };
@@ -707,7 +725,7 @@ T EvaluateFls(const FlsLayout& layout, const FlsParameters<T>& p, const T* x, Fl
 }
 
 // The double overload (chosen over the template for double arguments): the same kernel, compiled in
-// fls_evaluator.cpp for AVX2 / AVX-512 where the CPU has them, with vectorised log and exp.
+// fls_evaluator.cpp per backend (evaluator_backend.hpp), with poly_math's log / exp / pow: the same bits on each.
 double EvaluateFls(const FlsLayout& layout, const FlsParameters<double>& p, const double* x,
                    FlsWorkspace<double>* ws, FlsRegressor<double>* regressor = nullptr);
 

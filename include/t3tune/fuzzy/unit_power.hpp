@@ -153,6 +153,12 @@ inline int PaddedCount(int count) { return (count + kUnitPowerChunk - 1) / kUnit
 // A policy with kDirectPow also has Pow(d, count, series, out): d^series.p without log and exp.
 struct StdBatchMath {
   static constexpr bool kDirectPow = false;
+  // The evaluator's multiply-adds (rule sums, type reduction): a * b + c, two roundings (Jets, and the
+  // first-order consequents' double path, which is compiled for plain x86-64 on every backend).
+  template <typename T>
+  static T MulAdd(const T& a, const T& b, const T& c) {
+    return a * b + c;
+  }
   template <typename T>
   static void Log(const T* in, int count, T* out) {
     using std::log;
@@ -164,14 +170,13 @@ struct StdBatchMath {
     for (int m = 0; m < count; ++m) out[m] = exp(in[m]);
   }
 };
-// Vectorised double batches (batch_math.cpp): polynomial kernels on CPUs with AVX2 + FMA or AVX-512, the C
-// library elsewhere. The double evaluator inlines the same kernels (fls_evaluator.cpp).
+// Double batches (batch_math.cpp): the double evaluator's polynomial kernels (it inlines the same ones,
+// fls_evaluator.cpp), vectorised on CPUs with AVX2 + FMA or AVX-512; the same bits on every evaluator backend.
 void BatchLog(const double* in, int count, double* out);  // in > 0
 void BatchExp(const double* in, int count, double* out);  // underflows to 0 below about -745
-// d^series.p for d in (0, 1] over PaddedCount(count) values: the AVX-512 evaluator's direct route where the
-// CPU has AVX-512 (BatchPowSeriesIsDirect()), std::pow elsewhere. For tests and benchmarks of that route.
+// d^series.p for d in (0, 1] over PaddedCount(count) values: the double evaluator's direct route (the
+// binomial series of UnitPowSeries). For tests and benchmarks of that route.
 void BatchPowSeries(const UnitPowSeries& series, const double* d, int count, double* out);
-bool BatchPowSeriesIsDirect();
 
 // Scratch values UnitPowers needs for up to max_count distances.
 inline int UnitPowerScratchSize(const UnitPowerPlan& plan, int max_count) {
