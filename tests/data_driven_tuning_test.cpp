@@ -18,6 +18,7 @@
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
+#include "workflows/data_driven_guard.hpp"
 #include "workflows/main_job.hpp"
 #include "workflows/table2_experiment.hpp"
 
@@ -62,8 +63,21 @@ TEST(DataDrivenTuning, GainsTunedOnTheIdentifiedModelLowerTheTruePlantsCost) {
   Tune(model.options, &problem, &tune);
   ASSERT_LT(tune.best_cost(), tune.initial_cost());
 
+  // The guard, as the main job runs it: held-out bootstrap refits of the chosen candidate (seed 1) and the
+  // model's edge-slope continuation; the gains returned are its pick (data_driven_guard.hpp).
+  BootstrapOptions b;
+  b.num_models = MainJobOptions().guard_models;
+  b.seed = 1;
+  b.num_threads = 2;
+  IdentifyOptions fit = selection.chosen_options;
+  fit.num_threads = 1;
+  const IdentData data = PrepareIdentData(log, so.base.inputs, so.base.differentiator, so.base.split);
+  const GuardResult guard =
+      GuardTunedGains(truth, GuardPlants(selection.model, BootstrapEnsemble(data, fit, b).models), tune, GuardOptions(), 2);
+  std::printf("guard: %s\n", guard.Summary().c_str());
+
   const MainJobSide default_truth = EvaluateSpec(truth, tune.initial.x, 2);
-  const MainJobSide tuned_truth = EvaluateSpec(truth, tune.best.x, 2);
+  const MainJobSide tuned_truth = EvaluateSpec(truth, guard.x, 2);
   // The initial point is the spec's default gains: on the truth it is the cost tuning on the truth starts from.
   EXPECT_EQ(default_truth.diverged, 0);
   EXPECT_EQ(tuned_truth.diverged, 0);

@@ -1,4 +1,5 @@
 // The main job end to end on a reduced budget: every artefact exists and parses, and tuning improved the cost.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -60,7 +61,12 @@ TEST(MainJob, ReducedRunWritesEveryArtefactAndImprovesTheCost) {
   EXPECT_EQ(ReadJsonFile((dir / "tune/tuned.json").string()).at("format"), "t3tune-tuned/1");
 
   const ParameterFile pf = ReadParameterFile((dir / "export/t3tune_controller_params.json").string());
-  EXPECT_EQ(pf.provenance.cost.value(), best);
+  // The exported gains are the guard's pick: one of the tuner's evaluations (the best, unless the guard
+  // rejected it), never costlier on the model than the defaults.
+  const std::vector<double>& costs = history.Column("cost", "history.csv");
+  const double exported = pf.provenance.cost.value();
+  EXPECT_TRUE(std::any_of(costs.begin(), costs.end(), [&](double c) { return std::fabs(c - exported) <= 1e-12 * std::fabs(c); }));
+  EXPECT_LE(pf.provenance.cost.value(), initial);
   EXPECT_TRUE(fs::file_size(dir / "export/t3tune_controller.c") > 1000);
   EXPECT_TRUE(fs::exists(dir / "export/t3tune_controller.h"));
 

@@ -148,6 +148,8 @@ std::string WriteHtmlReport(const std::string& out_dir, const MainJobReport& rep
   h += side_row("tuned on the model", report.tuned_model, report.tuned_truth);
   if (!report.ensemble.empty()) h += side_row("tuned on the ensemble", report.ensemble_model, report.ensemble_truth);
   h += "</table>\n";
+  h += "<p>Guard (the tuned gains must beat the defaults on every plant the tuner never saw): " +
+       HtmlEscape(report.guard.Summary()) + "</p>\n";
 
   h += ModelToTruthGap(out_dir);
 

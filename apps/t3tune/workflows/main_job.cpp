@@ -18,6 +18,7 @@
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "workflows/data_driven_guard.hpp"
 #include "workflows/html_report.hpp"
 #include "workflows/model_plots.hpp"
 #include "workflows/oracle_benchmark.hpp"
@@ -140,18 +141,23 @@ FlsModel IdentifyPlantModel(const MainJobOptions& o, int threads, MainJobReport*
                 c.candidate.Name().c_str(), c.mean_rmse, c.std_rmse, r.summary.validation_truth_rmse);
   report->plant_model_name = c.candidate.Name();
   report->plant_model_seconds = r.seconds;
-  if (o.ensemble_models > 0) {
-    BootstrapOptions b;
-    b.num_models = o.ensemble_models;
-    b.seed = o.seed;
-    b.num_threads = threads;
-    IdentifyOptions fit = r.chosen_options;
-    fit.num_threads = 1;
-    const auto start = Clock::now();
-    report->ensemble = BootstrapEnsemble(data, fit, b).models;
-    *text += Line("  bootstrap ensemble: %d models of the chosen candidate on resampled 0.5 s blocks (seed %llu, %.1f s)",
-                  b.num_models, static_cast<unsigned long long>(b.seed), Seconds(start));
-  }
+  // Bootstrap refits of the chosen candidate: the first ensemble_models are the tuning ensemble, the next
+  // guard_models are held out for the guard (model k is seeded by (seed, k): the same with or without an
+  // ensemble).
+  BootstrapOptions b;
+  b.num_models = o.ensemble_models + o.guard_models;
+  b.seed = o.seed;
+  b.num_threads = threads;
+  IdentifyOptions fit = r.chosen_options;
+  fit.num_threads = 1;
+  const auto start = Clock::now();
+  std::vector<FlsModel> models;
+  if (b.num_models > 0) models = BootstrapEnsemble(data, fit, b).models;
+  report->ensemble.assign(models.begin(), models.begin() + o.ensemble_models);
+  report->held_out.assign(models.begin() + o.ensemble_models, models.end());
+  *text += Line("  bootstrap: %d refits of the chosen candidate on resampled 0.5 s blocks (seed %llu, %.1f s): %d to tune"
+                " over, %d held out for the guard", b.num_models, static_cast<unsigned long long>(b.seed), Seconds(start),
+                o.ensemble_models, o.guard_models);
   return r.model;
 }
 
@@ -224,6 +230,14 @@ TuneSummary TuneOn(const MainJobOptions& o, int threads, TuningSpec spec, const 
   return tune;
 }
 
+std::string GuardLines(const GuardResult& g) {
+  std::string text = Line("Guard (the tuned gains must beat the defaults on every plant the tuner never saw; truth not read):");
+  for (const GuardPlantCosts& p : g.plants) {
+    text += Line("  %-28s default %-10.4f chosen %-10.4f", p.plant.c_str(), p.default_cost, p.chosen_cost);
+  }
+  return text + Line("  %s", g.Summary().c_str());
+}
+
 std::string SideBySideRow(const char* label, const MainJobSide& model, const MainJobSide& truth) {
   return Line("  %-16s %-10.4f %-10.4f %+-9.4f %-10.4f %-10.4f %+-9.4f %d", label, model.cost, truth.cost,
               truth.cost - model.cost, model.tracking_rmse, truth.tracking_rmse,
@@ -238,6 +252,8 @@ bool MainJobOptions::IsValid(std::string* why) const {
   if (compare_seeds < 1) return (*why = "MainJobOptions::compare_seeds must be >= 1"), false;
   if (threads < 0) return (*why = "MainJobOptions::threads must be >= 0"), false;
   if (ensemble_models < 0) return (*why = "MainJobOptions::ensemble_models must be >= 0"), false;
+  if (guard_models < 0) return (*why = "MainJobOptions::guard_models must be >= 0"), false;
+  if (!(ensemble_quantile >= 0.0 && ensemble_quantile <= 1.0)) return (*why = "MainJobOptions::ensemble_quantile must be in [0, 1]"), false;
   return true;
 }
 
@@ -281,19 +297,25 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   const std::string model_path = o.out_dir + "/identification/plant_model.json";
   const TuningSpec model_spec = SpecOnPlants(truth_spec, {std::make_shared<ModelPlant>(plant_model, model_path)});
   const TuneSummary tune = TuneOn(o, threads, model_spec, o.out_dir + "/tune", &report);
-  RolloutProblem problem(model_spec);
-  const ControllerConfig default_controller = problem.ControllerAt(tune.initial.x, 0);
-  const ControllerConfig tuned_controller = problem.ControllerAt(tune.best.x, 0);
   text += Line("Tuning on the identified model (%s, %zu scenarios, plant: the model; %d evaluations, %.1f s on %d threads):",
                o.spec_path.c_str(), model_spec.scenarios.size(), tune.evaluations, tune.wall_seconds, threads);
-  text += Line("  cost on the model: default gains %.4f -> tuned %.4f (%.1f %% lower)", tune.initial_cost(),
+  text += Line("  cost on the model: default gains %.4f -> tuner's best %.4f (%.1f %% lower)", tune.initial_cost(),
                tune.best_cost(), 100.0 * (1.0 - tune.best_cost() / tune.initial_cost()));
+
+  Progress("checking the tuned gains on the guard's validation plants ...");
+  const std::vector<std::pair<std::string, PlantPtr>> guard_plants = GuardPlants(plant_model, report.held_out);
+  report.guard = GuardTunedGains(truth_spec, guard_plants, tune, GuardOptions(), threads);
+  text += GuardLines(report.guard);
+  RolloutProblem problem(model_spec);
+  const ControllerConfig default_controller = problem.ControllerAt(tune.initial.x, 0);
+  const ControllerConfig tuned_controller = problem.ControllerAt(report.guard.x, 0);
 
   Progress("validating the default and the tuned gains on the true plant ...");
   report.default_model = EvaluateSpec(model_spec, tune.initial.x, threads);
-  report.tuned_model = EvaluateSpec(model_spec, tune.best.x, threads);
+  report.tuned_model = EvaluateSpec(model_spec, report.guard.x, threads);
   report.default_truth = EvaluateSpec(truth_spec, tune.initial.x, threads);
-  report.tuned_truth = EvaluateSpec(truth_spec, tune.best.x, threads);
+  report.tuned_truth = EvaluateSpec(truth_spec, report.guard.x, threads);
+  report.unguarded_truth = EvaluateSpec(truth_spec, tune.best.x, threads);
   report.default_cost = report.default_truth.cost;
   report.tuned_cost = report.tuned_truth.cost;
   text += Line("Validation on the true plant (the spec's %zu scenarios; cost = the spec's objective, tracking = mean",
@@ -303,19 +325,33 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
                "track:model", "truth", "gap", "diverged");
   text += SideBySideRow("default", report.default_model, report.default_truth);
   text += SideBySideRow("tuned (model)", report.tuned_model, report.tuned_truth);
+  if (report.guard.evaluation != tune.best_evaluation) {
+    text += SideBySideRow("tuner's best", EvaluateSpec(model_spec, tune.best.x, threads), report.unguarded_truth);
+    text += Line("  (tuner's best: the unguarded pick, rejected by the guard; shown for the record)");
+  }
   if (!report.ensemble.empty()) {
     std::vector<PlantPtr> plants;
     for (size_t k = 0; k < report.ensemble.size(); ++k) {
       plants.push_back(std::make_shared<ModelPlant>(report.ensemble[k], "bootstrap model " + std::to_string(k)));
     }
     Progress("tuning the gains over the bootstrap ensemble ...");
-    const TuningSpec ensemble_spec = SpecOnPlants(truth_spec, plants);
+    TuningSpec ensemble_spec = SpecOnPlants(truth_spec, plants);
+    ensemble_spec.options.aggregate = TuneAggregate::kQuantile;  // robust: a high quantile of the member x scenario costs
+    ensemble_spec.options.quantile = o.ensemble_quantile;
     const TuneSummary et = TuneOn(o, threads, ensemble_spec, o.out_dir + "/tune_ensemble", &report);
-    report.ensemble_model = EvaluateSpec(ensemble_spec, et.best.x, threads);
-    report.ensemble_truth = EvaluateSpec(truth_spec, et.best.x, threads);
+    report.ensemble_guard = GuardTunedGains(truth_spec, guard_plants, et, GuardOptions(), threads);
+    report.ensemble_model = EvaluateSpec(ensemble_spec, report.ensemble_guard.x, threads);
+    report.ensemble_truth = EvaluateSpec(truth_spec, report.ensemble_guard.x, threads);
     text += SideBySideRow("tuned (ensemble)", report.ensemble_model, report.ensemble_truth);
-    text += Line("  (ensemble: %zu models x %zu scenarios, %d evaluations, %.1f s; its model side is the ensemble's)",
-                 report.ensemble.size(), truth_spec.scenarios.size(), et.evaluations, et.wall_seconds);
+    text += Line("  (ensemble: %zu models x %zu scenarios, aggregate: quantile %.2f, %d evaluations, %.1f s; its model side"
+                 " is the ensemble's; guard: %s)", report.ensemble.size(), truth_spec.scenarios.size(),
+                 o.ensemble_quantile, et.evaluations, et.wall_seconds, report.ensemble_guard.Summary().c_str());
+    text += Line("  model-to-truth cost gap: single model %+.4f, ensemble %+.4f (%s)",
+                 report.tuned_truth.cost - report.tuned_model.cost, report.ensemble_truth.cost - report.ensemble_model.cost,
+                 std::fabs(report.ensemble_truth.cost - report.ensemble_model.cost) <
+                         std::fabs(report.tuned_truth.cost - report.tuned_model.cost)
+                     ? "the ensemble narrows it"
+                     : "the ensemble does not narrow it");
   }
   text += Line("  truth cost: default gains %.4f -> tuned on the model %.4f (%.1f %% lower)", report.default_cost,
                report.tuned_cost, 100.0 * (1.0 - report.tuned_cost / report.default_cost));
@@ -325,7 +361,7 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
   pf.controller = tuned_controller;
   pf.provenance.spec = o.spec_path;
   pf.provenance.seed = o.seed;
-  pf.provenance.cost = tune.best_cost();  // on the model, as tuned.json
+  pf.provenance.cost = tune.history[static_cast<size_t>(report.guard.evaluation)].cost;  // on the model, the guard's pick
   pf.provenance.date = UtcTimestamp();
   pf.provenance.source = "t3tune run";
   const std::string params_path = o.out_dir + "/export/t3tune_controller_params.json";

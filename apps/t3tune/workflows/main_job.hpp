@@ -27,6 +27,7 @@
 #include "t3tune/fuzzy/fls_model.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
+#include "workflows/data_driven_guard.hpp"
 
 namespace t3tune {
 
@@ -37,6 +38,8 @@ struct MainJobOptions {
   int tune_evaluations = 150;  // the tuner's budget (the spec's own is 400)
   int compare_seeds = 20;
   int ensemble_models = 0;     // > 0: also tune over a bootstrap ensemble of that many plant models
+  double ensemble_quantile = 0.9;  // the ensemble tuning's aggregate: this quantile of the member x scenario costs
+  int guard_models = 3;        // bootstrap models held out for the guard (data_driven_guard.hpp)
   int threads = 0;             // 0: all cores
   std::uint64_t seed = 1;
   bool identification_table = true;
@@ -57,7 +60,11 @@ struct MainJobReport {
   std::string plant_model_name;        // the selection's choice, e.g. "t2 3mf reg=0.01 equation"
   double plant_model_seconds = 0.0;    // the selection's wall time
   MainJobSide default_model, tuned_model, default_truth, tuned_truth;
-  std::vector<FlsModel> ensemble;      // the bootstrap models (ensemble_models > 0)
+  std::vector<FlsModel> ensemble;      // the bootstrap models tuned over (ensemble_models > 0)
+  std::vector<FlsModel> held_out;      // the bootstrap models the guard validates on (guard_models)
+  GuardResult guard;                   // the single-model tuning's guard: the tuned gains are guard.x
+  MainJobSide unguarded_truth;         // the tuner's best on the true plant (= tuned_truth when accepted at rank 0)
+  GuardResult ensemble_guard;
   MainJobSide ensemble_model, ensemble_truth;  // gains tuned over the ensemble: on it, and on the truth
   double default_cost = 0.0, tuned_cost = 0.0;  // on the true plant (= default_truth.cost, tuned_truth.cost)
   double default_tracking_rmse = 0.0, tuned_tracking_rmse = 0.0;
