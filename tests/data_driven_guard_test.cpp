@@ -223,6 +223,19 @@ TEST(DataDrivenEnsemble, GapAgainstTheSingleModelOnTheCaseStudyAndOnMild) {
   for (const GapRow& r : {a, m}) {
     EXPECT_LE(r.single_truth, r.default_truth);    // the guard: never worse than the defaults
     EXPECT_LE(r.ensemble_truth, r.default_truth);
+    // Measured: the quantile-aggregated ensemble narrows the model-to-truth gap on both plants (by 2.6x or
+    // more in docs/results.md); asserted with half of that margin.
+    EXPECT_LT(std::fabs(r.ensemble_truth - r.ensemble_model), 0.75 * std::fabs(r.single_truth - r.single_model));
+  }
+  if (testing::WhyNotTheDocumentedBuild().empty()) {  // docs/results.md's ensemble table
+    EXPECT_NEAR(a.single_truth - a.single_model, 0.805, 0.0005);
+    EXPECT_NEAR(a.ensemble_truth - a.ensemble_model, 0.122, 0.0005);
+    EXPECT_NEAR(a.ensemble_truth, 2.016, 0.0005);
+    EXPECT_NEAR(a.single_truth, 2.193, 0.0005);
+    EXPECT_NEAR(m.single_truth - m.single_model, 0.804, 0.0005);
+    EXPECT_NEAR(m.ensemble_truth - m.ensemble_model, 0.302, 0.0005);
+    EXPECT_NEAR(m.single_truth, 1.482, 0.0005);
+    EXPECT_NEAR(m.ensemble_truth, 1.517, 0.0005);
   }
 }
 
