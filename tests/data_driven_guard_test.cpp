@@ -128,7 +128,9 @@ TEST(DataDrivenGuard, GuardedGainsAreNeverWorseOnTheTruthThanTheDefaultsOverFive
     unguarded_worse += unguarded > default_truth ? 1 : 0;
     fallbacks += guard.accepted ? 0 : 1;
     // Without the fallback the guard's pick is a tuned point that beat the defaults on every validation plant.
-    if (!guard.accepted) EXPECT_EQ(guard.x, tune.initial.x);
+    if (!guard.accepted) {
+      EXPECT_EQ(guard.x, tune.initial.x);
+    }
     improvement.push_back(1.0 - guarded / default_truth);
   }
   std::sort(improvement.begin(), improvement.end());
