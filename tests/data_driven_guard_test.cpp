@@ -127,7 +127,7 @@ TEST(DataDrivenGuard, GuardedGainsAreNeverWorseOnTheTruthThanTheDefaultsOverFive
     EXPECT_LE(guarded, default_truth) << "seed " << seed;
     unguarded_worse += unguarded > default_truth ? 1 : 0;
     fallbacks += guard.accepted ? 0 : 1;
-    // Without the fallback the guard's pick is a tuned point that beat the defaults on every validation plant.
+    // A fallback returns exactly the default gains.
     if (!guard.accepted) {
       EXPECT_EQ(guard.x, tune.initial.x);
     }
