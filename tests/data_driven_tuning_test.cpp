@@ -72,8 +72,10 @@ TEST(DataDrivenTuning, GainsTunedOnTheIdentifiedModelLowerTheTruePlantsCost) {
   IdentifyOptions fit = selection.chosen_options;
   fit.num_threads = 1;
   const IdentData data = PrepareIdentData(log, so.base.inputs, so.base.differentiator, so.base.split);
+  GuardOptions guard_options;
+  guard_options.candidates = MainJobOptions().guard_candidates;
   const GuardResult guard =
-      GuardTunedGains(truth, GuardPlants(selection.model, BootstrapEnsemble(data, fit, b).models), tune, GuardOptions(), 2);
+      GuardTunedGains(truth, GuardPlants(selection.model, BootstrapEnsemble(data, fit, b).models), tune, guard_options, 2);
   std::printf("guard: %s\n", guard.Summary().c_str());
 
   const MainJobSide default_truth = EvaluateSpec(truth, tune.initial.x, 2);

@@ -77,19 +77,20 @@ std::string GuardResult::Summary() const {
     std::snprintf(buf, sizeof(buf), "accepted the tuner's evaluation %d (rank %d by model cost, %d tried)", evaluation,
                   rank, tried);
   } else {
-    std::snprintf(buf, sizeof(buf), "FALLBACK to the default gains: none of the tuner's best %d beat them on every "
-                  "validation plant", tried);
+    std::snprintf(buf, sizeof(buf), "FALLBACK to the default gains: none of the tuner's best %d evaluations beat them"
+                  " on every validation plant", tried);
   }
   return buf;
 }
 
 std::vector<std::pair<std::string, PlantPtr>> GuardPlants(const FlsModel& model, const std::vector<FlsModel>& held_out) {
+  // The continuation first: it is the plant that rejects most candidates (so a rejection costs one pass).
   std::vector<std::pair<std::string, PlantPtr>> plants;
+  plants.emplace_back("edge-slope continuation", std::make_shared<EdgeSlopePlant>(model, "the tuning model"));
   for (size_t k = 0; k < held_out.size(); ++k) {
     const std::string name = "held-out bootstrap model " + std::to_string(k);
     plants.emplace_back(name, std::make_shared<ModelPlant>(held_out[k], name));
   }
-  plants.emplace_back("edge-slope continuation", std::make_shared<EdgeSlopePlant>(model, "the tuning model"));
   return plants;
 }
 

@@ -53,7 +53,8 @@ class EdgeSlopePlant final : public UnknownDynamics {
 };
 
 struct GuardOptions {
-  int candidates = 8;  // the tuner's best evaluations tried, in order of their cost on the tuning model
+  int candidates = 8;  // the tuner's best evaluations tried, in order of their cost on the tuning model (the main
+                       // job tries its whole history: MainJobOptions::guard_candidates)
   bool IsValid(std::string* why) const;
 };
 
@@ -73,8 +74,8 @@ struct GuardResult {
   std::string Summary() const;  // one line for the report
 };
 
-// The validation plants: each held-out model as a model plant (clamped edges), then `model` continued by its
-// edge slope.
+// The validation plants: `model` continued by its edge slope, then each held-out model as a model plant
+// (clamped edges).
 std::vector<std::pair<std::string, PlantPtr>> GuardPlants(const FlsModel& model, const std::vector<FlsModel>& held_out);
 
 // `spec`: the tuning spec (its scenarios' plants are replaced by each validation plant in turn).

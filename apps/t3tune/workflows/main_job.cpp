@@ -253,6 +253,7 @@ bool MainJobOptions::IsValid(std::string* why) const {
   if (threads < 0) return (*why = "MainJobOptions::threads must be >= 0"), false;
   if (ensemble_models < 0) return (*why = "MainJobOptions::ensemble_models must be >= 0"), false;
   if (guard_models < 0) return (*why = "MainJobOptions::guard_models must be >= 0"), false;
+  if (guard_candidates < 1) return (*why = "MainJobOptions::guard_candidates must be >= 1"), false;
   if (!(ensemble_quantile >= 0.0 && ensemble_quantile <= 1.0)) return (*why = "MainJobOptions::ensemble_quantile must be in [0, 1]"), false;
   return true;
 }
@@ -304,7 +305,9 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
 
   Progress("checking the tuned gains on the guard's validation plants ...");
   const std::vector<std::pair<std::string, PlantPtr>> guard_plants = GuardPlants(plant_model, report.held_out);
-  report.guard = GuardTunedGains(truth_spec, guard_plants, tune, GuardOptions(), threads);
+  GuardOptions guard_options;
+  guard_options.candidates = o.guard_candidates;
+  report.guard = GuardTunedGains(truth_spec, guard_plants, tune, guard_options, threads);
   text += GuardLines(report.guard);
   RolloutProblem problem(model_spec);
   const ControllerConfig default_controller = problem.ControllerAt(tune.initial.x, 0);
@@ -339,7 +342,7 @@ MainJobReport RunMainJob(const MainJobOptions& options) {
     ensemble_spec.options.aggregate = TuneAggregate::kQuantile;  // robust: a high quantile of the member x scenario costs
     ensemble_spec.options.quantile = o.ensemble_quantile;
     const TuneSummary et = TuneOn(o, threads, ensemble_spec, o.out_dir + "/tune_ensemble", &report);
-    report.ensemble_guard = GuardTunedGains(truth_spec, guard_plants, et, GuardOptions(), threads);
+    report.ensemble_guard = GuardTunedGains(truth_spec, guard_plants, et, guard_options, threads);
     report.ensemble_model = EvaluateSpec(ensemble_spec, report.ensemble_guard.x, threads);
     report.ensemble_truth = EvaluateSpec(truth_spec, report.ensemble_guard.x, threads);
     text += SideBySideRow("tuned (ensemble)", report.ensemble_model, report.ensemble_truth);

@@ -40,6 +40,7 @@ struct MainJobOptions {
   int ensemble_models = 0;     // > 0: also tune over a bootstrap ensemble of that many plant models
   double ensemble_quantile = 0.9;  // the ensemble tuning's aggregate: this quantile of the member x scenario costs
   int guard_models = 3;        // bootstrap models held out for the guard (data_driven_guard.hpp)
+  int guard_candidates = 1000; // the guard tries the tuner's evaluations best first, up to this many
   int threads = 0;             // 0: all cores
   std::uint64_t seed = 1;
   bool identification_table = true;
