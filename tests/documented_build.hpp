@@ -2,8 +2,8 @@
 //
 // They are the bits of the build that produced them: Release (-O3). Every evaluator backend gives the same bits
 // (include/t3tune/fuzzy/evaluator_backend.hpp: the evaluator fuses only explicit multiply-adds), so any
-// backend reproduces them. The Debug-type builds' -Og (presets debug and sanitize) are not shown to: outside
-// the evaluator GCC contracts a * b + c into an FMA only from -O2 on, so their last bits may differ.
+// backend reproduces them. The Debug-type builds (-Og: presets debug and sanitize) are not shown to: their
+// last bits differed before the evaluator was made contraction-free, and that has not been re-checked.
 // A closed loop with a switching control amplifies the last bits to the 4th printed digit and flips runs at
 // the edge of divergence. Tests assert the printed digits only in the documented build, and in every build
 // what holds whatever the last bits (the documented 95 % intervals, outcomes away from the divergence bound).
