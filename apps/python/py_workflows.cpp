@@ -22,6 +22,7 @@
 #include "t3tune/core/csv_table.hpp"
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
+#include "t3tune/core/output_location.hpp"
 #include "t3tune/core/atomic_file.hpp"
 #include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/ident_log.hpp"
@@ -326,6 +327,10 @@ py::dict Tune(py::object spec_arg, py::object config, py::object out_dir, int th
   ov.resume = resume;
   ov.show_progress = false;  // the callback is Python's progress; no line on stderr
   TuneOptions options = TuneOptionsFor(spec, ov, spec_name);
+  if (!ov.out_dir.empty()) {  // the tuner streams history.csv and the checkpoint into it from the start
+    CheckOutputDirectory(ov.out_dir, "out_dir");
+    std::filesystem::create_directories(ov.out_dir);
+  }
   if (!progress.is_none() && !PyCallable_Check(progress.ptr())) throw InputError("progress: expected a callable");
 
   ProgressQueue queue;
