@@ -29,7 +29,6 @@
 #include "t3tune/ident/identify.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
-#include "ident_test_support.hpp"
 
 namespace t3tune {
 namespace {
@@ -139,7 +138,6 @@ IdentData SmoothSamples(int n, std::uint64_t seed) {
   return d;
 }
 
-using ident_test::TruthRmse;
 
 // T1 with 3 MFs per input, the default options (shapes fitted by variable projection, first order with Jet
 // shape derivatives), 2000 samples; scored against F on 2000 fresh samples (another seed). Measured:

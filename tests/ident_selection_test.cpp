@@ -28,7 +28,6 @@
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
-#include "ident_test_support.hpp"
 #include "workflows/selection_study.hpp"
 
 namespace t3tune {
@@ -43,7 +42,6 @@ IdentLog RobotLog(const char* robot, std::uint64_t seed, int experiments) {
                        std::string(robot) + " seed " + std::to_string(seed));
 }
 
-using ident_test::TruthRmse;
 
 constexpr int kStudyExperiments = 40;  // 0.5 s each: about 2 000 samples per log
 

@@ -58,4 +58,22 @@ inline int RunProgram(const std::vector<std::string>& args, const std::string& l
   return Wait(Spawn(args, log_dir));
 }
 
+// Starts the program with `args` (logs in `log_dir`) and SIGKILLs it `delay` seconds later. A run that
+// finished before its kill point is started again, after clearing `out` and `out`.partial, with half the
+// delay, up to 6 times. Returns the last exit status: 128 + SIGKILL when the kill came first.
+inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir, const std::string& out,
+                        double delay) {
+  int status = 0;
+  for (int attempt = 0; attempt < 6; ++attempt, delay *= 0.5) {
+    std::filesystem::remove_all(out);
+    std::filesystem::remove_all(out + ".partial");
+    const pid_t pid = Spawn(args, log_dir);
+    ::usleep(static_cast<useconds_t>(delay * 1e6));
+    ::kill(pid, SIGKILL);
+    status = Wait(pid);
+    if (status == 128 + SIGKILL) break;
+  }
+  return status;
+}
+
 }  // namespace t3tune::test

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "t3tune/core/atomic_file.hpp"
@@ -50,18 +49,7 @@ TEST(TuneKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes) 
     std::vector<std::string> cut = common;
     cut.insert(cut.end(), {"--out", out, "--threads", i % 2 == 0 ? "1" : "2"});
     if (i % 2 == 1) cut.insert(cut.end(), {"--checkpoint-interval", "0"});
-    double delay = delays[i];
-    int status = 0;
-    for (int attempt = 0; attempt < 6; ++attempt) {  // a run that finished before its kill point: kill earlier
-      fs::remove_all(out);
-      fs::remove_all(out + ".partial");
-      const pid_t pid = test::Spawn(cut, dir);
-      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-      ::kill(pid, SIGKILL);
-      status = test::Wait(pid);
-      if (status == 128 + SIGKILL) break;
-      delay *= 0.5;
-    }
+    const int status = test::SpawnAndKill(cut, dir, out, delays[i]);
     ASSERT_EQ(status, 128 + SIGKILL) << "point " << i << ": the run always finished before the kill";
     EXPECT_FALSE(fs::exists(out)) << "point " << i << ": a killed run left files under the final name";
     const bool checkpointed = fs::exists(out + ".partial/checkpoint.jsonl");
@@ -78,7 +66,7 @@ TEST(TuneKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes) 
     const bool same = Read(out + "/tuned.json") == Read(ref + "/out/tuned.json") &&
                       Read(out + "/history.csv") == Read(ref + "/out/history.csv") &&
                       Read(out + "/summary.json") == Read(ref + "/out/summary.json");
-    EXPECT_TRUE(same) << "point " << i << " (" << delay << " s)";
+    EXPECT_TRUE(same) << "point " << i << " (" << delays[i] << " s)";
     identical += same;
     EXPECT_FALSE(fs::exists(out + ".partial"));
   }

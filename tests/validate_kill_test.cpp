@@ -12,7 +12,6 @@
 #include <fstream>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "t3tune/core/atomic_file.hpp"
@@ -67,18 +66,7 @@ TEST(ValidateKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedByt
     const std::string out = dir + "/out";
     std::vector<std::string> cut = common;
     cut.insert(cut.end(), {"--out", out});
-    double delay = delays[i];
-    int status = 0;
-    for (int attempt = 0; attempt < 6; ++attempt) {  // a run that finished before its kill point: kill earlier
-      fs::remove_all(out);
-      fs::remove_all(out + ".partial");
-      const pid_t pid = test::Spawn(cut, dir);
-      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-      ::kill(pid, SIGKILL);
-      status = test::Wait(pid);
-      if (status == 128 + SIGKILL) break;
-      delay *= 0.5;
-    }
+    const int status = test::SpawnAndKill(cut, dir, out, delays[i]);
     ASSERT_EQ(status, 128 + SIGKILL) << "point " << i << ": the run always finished before the kill";
     EXPECT_FALSE(fs::exists(out)) << "point " << i << ": a killed run left files under the final name";
     long long recorded = 0;
@@ -93,7 +81,7 @@ TEST(ValidateKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedByt
     ASSERT_EQ(test::RunProgram(resume, dir), 0) << "point " << i << ": " << Read(dir + "/stderr.txt");
     const bool same = Read(out + "/scenarios.csv") == Read(ref + "/out/scenarios.csv") &&
                       Read(out + "/summary.json") == Read(ref + "/out/summary.json");
-    EXPECT_TRUE(same) << "point " << i << " (" << delay << " s)";
+    EXPECT_TRUE(same) << "point " << i << " (" << delays[i] << " s)";
     identical += same;
     // The resumed run simulated only what the killed one had not recorded.
     EXPECT_EQ(ReadJsonFile(out + "/session.json").at("rollouts").get<long long>(), 192 - recorded) << "point " << i;

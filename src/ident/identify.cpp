@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 
 #include <ceres/dynamic_numeric_diff_cost_function.h>
 #include <ceres/loss_function.h>
@@ -709,6 +710,18 @@ nlohmann::json IdentifySummary::ToJson() const {
   j["seconds"] = {{"prepare", prepare_seconds}, {"initial_guess", initial_guess_seconds}, {"solve", solve_seconds},
                   {"total", total_seconds}};
   return j;
+}
+
+double TruthRmse(const FlsModel& model, const IdentData& data) {
+  if (!data.HasTruth()) throw std::invalid_argument("TruthRmse: " + data.source + " has no F_true column");
+  FlsEvaluator eval(model);
+  double sum = 0.0;
+  for (int k = 0; k < data.NumSamples(); ++k) {
+    const double e = eval.Evaluate(&data.x[static_cast<size_t>(k) * static_cast<size_t>(data.NumInputs())]) -
+                     data.truth[static_cast<size_t>(k)];
+    sum += e * e;
+  }
+  return std::sqrt(sum / data.NumSamples());
 }
 
 }  // namespace t3tune

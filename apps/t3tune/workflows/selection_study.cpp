@@ -19,17 +19,6 @@ IdentLog RobotLog(const std::string& robot, std::uint64_t seed, const SelectionS
   return ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot(robot))), robot + " seed " + std::to_string(seed));
 }
 
-double TruthRmse(const FlsModel& m, const IdentData& fresh) {
-  FlsEvaluator eval(m);
-  double sum = 0.0;
-  for (int k = 0; k < fresh.NumSamples(); ++k) {
-    const double e =
-        eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
-    sum += e * e;
-  }
-  return std::sqrt(sum / fresh.NumSamples());
-}
-
 double ReturnedTrain(const IdentifySummary::Stage& s) { return s.kept_start ? s.initial_train_rmse : s.fitted_train_rmse; }
 double ReturnedValidation(const IdentifySummary::Stage& s) {
   return s.kept_start ? s.initial_validation_rmse : s.fitted_validation_rmse;

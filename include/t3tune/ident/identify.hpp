@@ -190,4 +190,8 @@ FlsModel Identify(const IdentLog& log, const IdentifyOptions& options, IdentifyS
 // the start of its last stage (summary->initial_*).
 FlsModel FitIdentData(const IdentData& data, const IdentifyOptions& options, IdentifySummary* summary);
 
+// RMSE of the model against the clean truth (F_true) over every sample of `data`; throws
+// std::invalid_argument when the data has no truth column.
+double TruthRmse(const FlsModel& model, const IdentData& data);
+
 }  // namespace t3tune
