@@ -138,16 +138,6 @@ std::string WithoutLastColumn(const std::string& csv) {
   return out;
 }
 
-double TruthRmse(const FlsModel& m, const t3tune::IdentData& fresh) {
-  t3tune::FlsEvaluator eval(m);
-  double sum = 0.0;
-  for (int k = 0; k < fresh.NumSamples(); ++k) {
-    const double e = eval.Evaluate(&fresh.x[static_cast<size_t>(k * fresh.NumInputs())]) - fresh.truth[static_cast<size_t>(k)];
-    sum += e * e;
-  }
-  return std::sqrt(sum / fresh.NumSamples());
-}
-
 // FNV-1a of a text: tables of two builds (or two schedules) compared by one printed number.
 unsigned long long Fnv(const std::string& text) {
   unsigned long long h = 1469598103934665603ULL;
