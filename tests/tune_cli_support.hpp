@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,14 +60,13 @@ inline int RunProgram(const std::vector<std::string>& args, const std::string& l
 }
 
 // Starts the program with `args` (logs in `log_dir`) and SIGKILLs it `delay` seconds later. A run that
-// finished before its kill point is started again, after clearing `out` and `out`.partial, with half the
-// delay, up to 6 times. Returns the last exit status: 128 + SIGKILL when the kill came first.
-inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir, const std::string& out,
-                        double delay) {
+// finished before its kill point is started again, after `reset()` (which clears what a run wrote), with half
+// the delay, up to 6 times. Returns the last exit status: 128 + SIGKILL when the kill came first.
+inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir,
+                        const std::function<void()>& reset, double delay) {
   int status = 0;
   for (int attempt = 0; attempt < 6; ++attempt, delay *= 0.5) {
-    std::filesystem::remove_all(out);
-    std::filesystem::remove_all(out + ".partial");
+    reset();
     const pid_t pid = Spawn(args, log_dir);
     ::usleep(static_cast<useconds_t>(delay * 1e6));
     ::kill(pid, SIGKILL);
@@ -74,6 +74,15 @@ inline int SpawnAndKill(const std::vector<std::string>& args, const std::string&
     if (status == 128 + SIGKILL) break;
   }
   return status;
+}
+
+// The same for a run that writes the output directory `out` (cleared with `out`.partial before each start).
+inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir, const std::string& out,
+                        double delay) {
+  return SpawnAndKill(args, log_dir, [&out] {
+    std::filesystem::remove_all(out);
+    std::filesystem::remove_all(out + ".partial");
+  }, delay);
 }
 
 }  // namespace t3tune::test

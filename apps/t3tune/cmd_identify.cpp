@@ -4,11 +4,14 @@
 //                 [--report R.json]
 //                 [--select [--select-types t1,t2,t3] [--select-mfs 2,3,4,5] [--select-regularisations ...]
 //                  [--select-methods equation,output] [--select-consequents constant,first-order] [--folds 5] [--seed 1] [--max-fits N] [--table T.csv]
-//                  [--plot P.png]]
+//                  [--plot P.png] [--resume]]
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,7 @@
 #include "cli_checks.hpp"
 #include "sigint_flag.hpp"
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/cancel.hpp"
 #include "t3tune/core/output_location.hpp"
 #include "t3tune/ident/bootstrap_ensemble.hpp"
 #include "t3tune/ident/model_selection.hpp"
@@ -25,6 +29,7 @@
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "t3tune/tune/tune_checkpoint.hpp"
 #include "workflows/identify_job.hpp"
 
 namespace t3tune::app {
@@ -38,6 +43,8 @@ struct IdentifyCommandOptions {
   bool select = false;
   SelectionChoices selection;
   std::string table_path, plot_path;
+  bool resume = false;
+  nlohmann::json options_identity;  // the selection's options as given (SelectionOptionsIdentity)
   // --bootstrap N (-1: off)
   BootstrapOptions bootstrap{-1};
 };
@@ -64,25 +71,69 @@ void PlotCandidates(const std::string& path, const SelectionResult& r) {
   WritePngFigure(path, {p});
 }
 
+// What a selection's results depend on, as the command line gives it: every option of `identify` but those
+// that only say where to write or what to print, the thread count (the same bytes for any) and the log's
+// path (the log counts by its contents).
+nlohmann::json SelectionOptionsIdentity(const CLI::App& cmd) {
+  static const std::set<std::string> ignored = {"--data", "--out",      "--report", "--table", "--plot",
+                                                "--threads", "--resume", "--progress", "--full", "--help"};
+  nlohmann::json j = nlohmann::json::object();
+  for (const CLI::Option* opt : cmd.get_options()) {
+    if (opt->get_lnames().empty()) continue;
+    const std::string name = "--" + opt->get_lnames().front();
+    if (ignored.count(name) != 0) continue;
+    j[name] = opt->count() > 0 ? nlohmann::json(opt->results()) : nlohmann::json(opt->get_default_str());
+  }
+  return j;
+}
+
 void RunSelect(const IdentifyCommandOptions& o, const IdentifyOptions& identify, const IdentLog& log) {
   const std::string table = o.table_path.empty() ? o.out_path + ".candidates.csv" : o.table_path;
   const std::string plot = o.plot_path.empty() ? o.out_path + ".candidates.png" : o.plot_path;
-  const SelectJob job = RunSelectJob(log, identify, o.selection, o.out_path, table);
+  // The finished fits go to OUT.selection-progress.jsonl.partial while the selection runs and land beside the
+  // model with the other files; --resume continues a killed run's (or, failing that, a finished run's).
+  const std::string progress_path = o.out_path + ".selection-progress.jsonl";
+  SelectProgressOptions progress;
+  progress.path = progress_path + ".partial";  // OutputFiles' staged name
+  progress.finished_path = progress_path;
+  progress.resume = o.resume;
+  progress.identity = {{"log", ContentChecksum(ReadFileToString(o.data_path))}, {"options", o.options_identity}};
+  namespace fs = std::filesystem;
+  if (o.resume && !fs::exists(progress.path) && !fs::exists(progress_path)) {
+    std::fprintf(stderr, "t3tune identify: --resume: no selection progress at %s: starting the selection from the "
+                         "beginning\n", progress_path.c_str());
+  }
+  SelectJob job;
+  try {
+    job = RunSelectJob(log, identify, o.selection, o.out_path, table, progress);
+  } catch (const Cancelled&) {
+    if (fs::exists(progress.path)) {
+      std::fprintf(stderr, "t3tune identify: the finished fits are kept in %s; --resume continues from them\n",
+                   progress.path.c_str());
+    }
+    throw;
+  }
+  if (job.fits_recorded > 0) {
+    std::printf("resumed: %ld (group, fold) fits taken from %s\n", job.fits_recorded, progress.path.c_str());
+  }
   if (identify.choose_half_window) {
     std::printf("differentiator half-window %g median steps (chosen by GCV)\n", job.half_window);
   }
   const SelectionResult& r = job.result;
-  OutputFiles out;  // the model, its table, report and plot appear together or not at all
+  OutputFiles out;  // the model, its table, report, plot and progress appear together or not at all
   WriteModelFile(out.Stage(o.out_path), r.model);
   WriteFileAtomic(out.Stage(table), r.TableCsv());
   const std::string report_path = o.report_path.empty() ? o.out_path + ".report.json" : o.report_path;
   WriteJsonFileAtomic(out.Stage(report_path), job.report);
   const bool plotted = GnuplotAvailable();
   if (plotted) PlotCandidates(out.Stage(plot), r);
+  // Staged last (it is written already): a run that fails before this point keeps it for --resume.
+  if (out.Stage(progress_path) != progress.path) throw std::logic_error("identify: staged progress path");
   out.Commit();
   std::printf("%s\n", r.BriefReport().c_str());
-  std::printf("  model: %s\n  candidates: %s\n  plot: %s\n  report: %s\n", o.out_path.c_str(), table.c_str(),
-              plotted ? plot.c_str() : "(gnuplot not found: no plot)", report_path.c_str());
+  std::printf("  model: %s\n  candidates: %s\n  plot: %s\n  report: %s\n  progress: %s\n", o.out_path.c_str(),
+              table.c_str(), plotted ? plot.c_str() : "(gnuplot not found: no plot)", report_path.c_str(),
+              progress_path.c_str());
 }
 
 void RunIdentify(IdentifyCommandOptions o) {
@@ -99,6 +150,7 @@ void RunIdentify(IdentifyCommandOptions o) {
     if (!o.bootstrap.IsValid(&why)) throw InputError("--bootstrap: " + why);
     if (o.select) throw InputError("--bootstrap and --select: run the selection first, then bootstrap its choice");
   }
+  if (o.resume && !o.select) throw InputError("--resume: only with --select (a single fit has nothing to resume)");
   const IdentLog log = o.choices.ReadLog(o.data_path);
   if (bootstrap) {
     const IdentData data = PrepareIdentData(log, options.inputs, options.differentiator, options.split, options.frame);
@@ -217,6 +269,10 @@ void AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--table", o->table_path, "Selection: candidate table CSV (default OUT.candidates.csv)");
   cmd->add_option("--plot", o->plot_path, "Selection: candidate plot PNG (default OUT.candidates.png)");
+  cmd->add_flag("--resume", o->resume,
+                "Selection: continue a killed selection with the same command: the (group, fold) fits recorded in "
+                "OUT.selection-progress.jsonl.partial (or a finished run's OUT.selection-progress.jsonl) are not "
+                "run again");
   cmd->add_option("--block", o->choices.identify.split.block_seconds, "Time block length [s] of the split and the folds")
       ->capture_default_str();
   cmd->add_option("--bootstrap", o->bootstrap.num_models,
@@ -228,7 +284,10 @@ void AddIdentifyCommand(CLI::App& app) {
                 "z3 over 3, 4, 6, 8, 12, 16 median steps; replaces --half-window)");
   cmd->add_flag("--full", o->full, "Print Ceres' full report");
   cmd->add_flag("--progress", o->choices.identify.progress, "Print Ceres' iterations");
-  cmd->callback([o] { RunIdentify(*o); });
+  cmd->callback([o, cmd] {
+    o->options_identity = SelectionOptionsIdentity(*cmd);
+    RunIdentify(*o);
+  });
 }
 
 }  // namespace t3tune::app

@@ -46,6 +46,16 @@ IdentData FoldData(const IdentData& d, const std::vector<int>& fold_of_sample, i
   return f;
 }
 
+// What the table takes from a fold's nested fit.
+SelectionFoldFit FoldFitOf(const IdentifySummary& summary) {
+  SelectionFoldFit f;
+  for (const IdentifySummary::Stage& st : summary.stages) {
+    f.held_out_rmse.push_back(st.kept_start ? st.initial_validation_rmse : st.fitted_validation_rmse);
+    f.seconds.push_back(st.seconds);
+  }
+  return f;
+}
+
 }  // namespace
 
 std::string SelectionCandidate::Name() const {
@@ -196,8 +206,24 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
     if (!groups[g].run) continue;
     for (int f = 0; f < o.folds; ++f) tasks.push_back({static_cast<int>(g), f});
   }
-  std::vector<IdentifySummary> summaries(tasks.size());
+  std::vector<SelectionFoldFit> fold_fits(tasks.size());
   std::vector<std::string> errors(tasks.size());
+  // Fits a progress store already holds are taken from it (SelectionProgress).
+  const int num_stages = StageOf(richest) + 1;
+  const auto key_of = [&](size_t i) {
+    return SelectionFitKey{groups[static_cast<size_t>(tasks[i].first)].top, tasks[i].second, num_stages};
+  };
+  std::vector<char> loaded(tasks.size(), 0);
+  for (size_t i = 0; i < tasks.size() && o.progress != nullptr; ++i) {
+    loaded[i] = o.progress->Load(key_of(i), &fold_fits[i]) ? 1 : 0;
+    if (loaded[i] && (fold_fits[i].held_out_rmse.size() != static_cast<size_t>(num_stages) ||
+                      fold_fits[i].seconds.size() != static_cast<size_t>(num_stages))) {
+      throw InputError(d.source + ": selection progress of '" + key_of(i).group.Name() + "' fold " +
+                       std::to_string(tasks[i].second + 1) + " has the wrong number of stages (expected " +
+                       std::to_string(num_stages) + ")");
+    }
+  }
+  std::string store_error;
   // Started largest group first (longest-processing-time order): the threads then end together instead of
   // one thread fitting the biggest group's folds alone at the end. Results are stored by task index.
   std::vector<size_t> run_order(tasks.size());
@@ -210,18 +236,32 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o.num_threads)
   for (long k = 0; k < static_cast<long>(tasks.size()); ++k) {
     const size_t i = run_order[static_cast<size_t>(k)];
-    if (IsCancelled(o.base.cancel)) continue;  // thrown below, once the loop is done
+    if (loaded[i] || IsCancelled(o.base.cancel)) continue;  // cancelled: thrown below, once the loop is done
     IdentifyOptions fit = CandidateOptions(o.base, groups[static_cast<size_t>(tasks[i].first)].top);
     fit.num_threads = 1;
     fit.nested = true;
     fit.keep_start_on_validation = false;
     try {
-      FitIdentData(fold_data[static_cast<size_t>(tasks[i].second)], fit, &summaries[i]);
+      IdentifySummary summary;
+      FitIdentData(fold_data[static_cast<size_t>(tasks[i].second)], fit, &summary);
+      fold_fits[i] = FoldFitOf(summary);
     } catch (const std::exception& e) {
       errors[i] = e.what();
+      continue;
+    }
+    if (o.progress != nullptr && !IsCancelled(o.base.cancel)) {  // a cancelled fit may have stopped early
+#pragma omp critical(t3tune_selection_progress)
+      {
+        try {
+          if (store_error.empty()) o.progress->Store(key_of(i), fold_fits[i]);
+        } catch (const std::exception& e) {
+          store_error = e.what();
+        }
+      }
     }
   }
   ThrowIfCancelled(o.base.cancel, "identify");
+  if (!store_error.empty()) throw InputError(store_error);
   for (const std::string& e : errors) {
     if (!e.empty()) throw InputError(e);  // the first in task order: the same message for any thread count
   }
@@ -245,9 +285,8 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
           if (c.evaluated) {
             for (size_t i = 0; i < tasks.size(); ++i) {
               if (tasks[i].first != static_cast<int>(g)) continue;
-              const IdentifySummary::Stage& st = summaries[i].stages[static_cast<size_t>(StageOf(type))];
-              c.fold_rmse.push_back(st.kept_start ? st.initial_validation_rmse : st.fitted_validation_rmse);
-              c.seconds += st.seconds;
+              c.fold_rmse.push_back(fold_fits[i].held_out_rmse[static_cast<size_t>(StageOf(type))]);
+              c.seconds += fold_fits[i].seconds[static_cast<size_t>(StageOf(type))];
             }
             double sum = 0.0;
             for (double v : c.fold_rmse) sum += v;

@@ -109,17 +109,22 @@ EvaluationRecord RecordFromJson(const JsonNode& n, const RecordShape& shape, int
 
 }  // namespace
 
-std::string CheckpointLineChecksum(const std::string& previous, const nlohmann::json& line) {
-  nlohmann::json body = line;
-  if (body.is_object()) body.erase("checksum");
-  // FNV-1a (64 bit) of the previous line's sum and this line's compact dump: objects dump with sorted keys and
-  // doubles in shortest round-trip form, so the text (and the sum) is the same after a read.
+std::string ContentChecksum(const std::string& first, const std::string& second) {
+  // FNV-1a, 64 bit: not a defence against forgery, a check that the bytes are the ones written.
   std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : previous) h = (h ^ c) * 1099511628211ull;
-  for (const unsigned char c : body.dump()) h = (h ^ c) * 1099511628211ull;
+  for (const unsigned char c : first) h = (h ^ c) * 1099511628211ull;
+  for (const unsigned char c : second) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
   return std::string("fnv1a64:") + hex;
+}
+
+std::string CheckpointLineChecksum(const std::string& previous, const nlohmann::json& line) {
+  nlohmann::json body = line;
+  if (body.is_object()) body.erase("checksum");
+  // The previous line's sum and this line's compact dump: objects dump with sorted keys and doubles in
+  // shortest round-trip form, so the text (and the sum) is the same after a read.
+  return ContentChecksum(previous, body.dump());
 }
 
 namespace {

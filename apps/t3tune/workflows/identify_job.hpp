@@ -50,12 +50,30 @@ struct SelectJob {
   SelectionResult result;
   nlohmann::json report;    // the report JSON (ToJson, with "model" and "table")
   double half_window = 0.0;  // the differentiator half-window used (chosen by GCV when choose_half_window)
+  long fits_recorded = 0;    // (group, fold) fits taken from the progress file instead of being run
+};
+
+// The progress file of a selection (format kSelectionProgressFormat): tune_checkpoint.hpp's chained lines,
+// header {"format", "identity"}, then one line per finished (group, fold) fit, appended (and synced) as each
+// ends: {"group": {type, mfs, regularisation, method, consequents}, "fold": f, "held_out_rmse": [per stage],
+// "seconds": [per stage]} (non-finite numbers as the strings "inf", "-inf", "nan").
+constexpr const char* kSelectionProgressFormat = "t3tune-selection-progress/1";
+
+struct SelectProgressOptions {
+  std::string path;          // where the fits are appended while the selection runs (empty: nowhere)
+  bool resume = false;       // take the fits recorded in `path` (when it exists) instead of fitting them again
+  std::string finished_path; // with resume and no `path`: a finished run's progress, copied to `path` first
+  nlohmann::json identity;   // what binds the file to the run (the log's checksum, the options)
 };
 
 // Cross-validated selection over `identify`'s inputs, differentiator, split, iterations, threads and cancel
 // flag, then the refit of the choice on the whole log. Names, grid and folds are checked (InputError
-// "--select-types: ...", "identify --select: ...") before any fit; nothing is written.
+// "--select-types: ...", "identify --select: ...") before any fit, and so is a progress file to resume from
+// (another identity, an edited or damaged line: InputError "PATH:LINE: ..."); nothing but the progress file
+// is written. With `progress.resume` the fits recorded there are not run again, and the result is the same
+// bytes as an uninterrupted selection's (the seconds aside).
 SelectJob RunSelectJob(const IdentLog& log, const IdentifyOptions& identify, const SelectionChoices& choices,
-                       const std::string& model_path, const std::string& table_path);
+                       const std::string& model_path, const std::string& table_path,
+                       const SelectProgressOptions& progress = {});
 
 }  // namespace t3tune

@@ -48,6 +48,36 @@ struct SelectionCandidate {
   std::string Name() const;  // e.g. "t2 3mf reg=0.0001 equation" (" first-order" appended for those)
 };
 
+// What one (group, fold) fit gives the table: per stage of its nested chain (t1, t2, t3 up to the group's
+// richest type), the RMSE against y on the held-out fold that the table takes (the fit's, or its start's when
+// the stage kept its start) and the stage's wall time [s].
+struct SelectionFoldFit {
+  std::vector<double> held_out_rmse;
+  std::vector<double> seconds;
+};
+
+// One (group, fold) fit: the group's richest candidate (its nested chain fits every type up to group.type),
+// the held-out fold, and the number of stages of that chain (the size of SelectionFoldFit's vectors).
+struct SelectionFitKey {
+  SelectionCandidate group;
+  int fold = 0;
+  int num_stages = 0;
+};
+
+// Where a selection keeps its finished (group, fold) fits, so that a killed one continues where it was
+// (`identify --select --resume` keeps them in a file; the file is the front end's business). SelectModel asks
+// Load for every (group, fold) it would fit, serially, before any fit, and fits only those not returned;
+// it calls Store after each fit it completes (not after a failed or cancelled one), one call at a time
+// (serialised across its threads). An exception from either is rethrown by SelectModel (Store's after the
+// running fits end). Since each fit is a pure function of the log, the options and its key, a selection
+// that takes some fits from Load gives the same table and model as one that fits them all.
+class SelectionProgress {
+ public:
+  virtual ~SelectionProgress() = default;
+  virtual bool Load(const SelectionFitKey& key, SelectionFoldFit* fit) = 0;
+  virtual void Store(const SelectionFitKey& key, const SelectionFoldFit& fit) = 0;
+};
+
 struct SelectionOptions {
   IdentifyOptions base;  // inputs, differentiator, split, iterations, ... of every fit
   std::vector<FlsType> types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
@@ -64,6 +94,7 @@ struct SelectionOptions {
   // Run the (group, fold) fits largest group first (false: in the table's order of parameter count, the
   // benchmark's baseline). Either way the same bytes; only the wall time with several threads differs.
   bool largest_first = true;
+  SelectionProgress* progress = nullptr;  // not owned; null: every fit is run
   bool IsValid(std::string* why) const;
 };
 

@@ -54,7 +54,9 @@ struct TuneCheckpoint {
 std::vector<nlohmann::json> CheckpointLines(const TuneCheckpoint& checkpoint);
 // Signs the lines (the chained checksums above) and joins them, each ending in '\n'.
 std::string SealCheckpointLines(std::vector<nlohmann::json> lines);
-// "fnv1a64:<16 hex digits>" of `previous` followed by the compact dump of `line` without its "checksum" key.
+// "fnv1a64:<16 hex digits>" of the bytes of `first` followed by those of `second` (a file's contents: "").
+std::string ContentChecksum(const std::string& first, const std::string& second = "");
+// The same of `previous` followed by the compact dump of `line` without its "checksum" key.
 std::string CheckpointLineChecksum(const std::string& previous, const nlohmann::json& line);
 
 // The scheme on its own, for other append-only progress files: the complete lines whose chained sums match
