@@ -21,6 +21,11 @@
 #include <nlohmann/json.hpp>
 
 #include "t3tune/core/atomic_file.hpp"
+#include "t3tune/core/input_error.hpp"
+#include "t3tune/ident/ident_data.hpp"
+#include "t3tune/ident/ident_log.hpp"
+#include "t3tune/ident/model_selection.hpp"
+#include "t3tune/io/model_file.hpp"
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "tune_cli_support.hpp"
 #include "workflows/identify_job.hpp"
@@ -43,9 +48,9 @@ std::vector<std::string> SelectArgs(const std::string& log, const std::string& m
           "--select-regularisations", regularisations, "--folds", "4", "--max-iterations", "5"};
 }
 
-// The table without its last column (seconds).
-std::string TableWithoutSeconds(const std::string& path) {
-  std::istringstream in(Read(path));
+// A table's text without its last column (seconds).
+std::string WithoutLastColumn(const std::string& table) {
+  std::istringstream in(table);
   std::string line, out;
   while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
@@ -84,7 +89,7 @@ struct Outputs {
 };
 
 Outputs ReadOutputs(const std::string& model) {
-  return {Read(model), TableWithoutSeconds(model + ".candidates.csv"), ReportWithoutSeconds(model + ".report.json")};
+  return {Read(model), WithoutLastColumn(Read(model + ".candidates.csv")), ReportWithoutSeconds(model + ".report.json")};
 }
 
 // Every file under `dir` with its bytes.
@@ -104,6 +109,76 @@ long RecordedFits(const std::string& progress) {
 long ResumedFits(const std::string& stdout_text) {
   const size_t at = stdout_text.find("resumed: ");
   return at == std::string::npos ? 0 : std::stol(stdout_text.substr(at + 9));
+}
+
+// The hook on its own (SelectionOptions::progress), with a store in memory keyed by (group, fold).
+class MemoryProgress : public SelectionProgress {
+ public:
+  using Key = std::pair<std::string, int>;
+  bool Load(const SelectionFitKey& key, SelectionFoldFit* fit) override {
+    const auto it = fits.find(KeyOf(key));
+    if (it == fits.end()) return false;
+    *fit = it->second;
+    ++loaded;
+    return true;
+  }
+  void Store(const SelectionFitKey& key, const SelectionFoldFit& fit) override {
+    EXPECT_EQ(key.num_stages, 3);
+    EXPECT_EQ(fit.held_out_rmse.size(), 3u);
+    EXPECT_TRUE(fits.emplace(KeyOf(key), fit).second) << key.group.Name() << " fold " << key.fold << " stored twice";
+    ++stored;
+  }
+  static Key KeyOf(const SelectionFitKey& k) { return {k.group.Name(), k.fold}; }
+
+  std::map<Key, SelectionFoldFit> fits;
+  int stored = 0, loaded = 0;
+};
+
+TEST(SelectionProgressHook, FitsTakenFromTheStoreGiveTheSameTableAndModel) {
+  SelectionOptions o;
+  o.mfs = {2, 3};
+  o.regularisations = {1e-8, 1e-2};
+  o.folds = 4;
+  o.base.max_iterations = 5;
+  o.num_threads = 2;
+  const IdentData d = PrepareIdentData(ReadIdentLog(kLog), o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult plain = SelectModel(d, o);
+
+  MemoryProgress store;
+  o.progress = &store;
+  const SelectionResult stored = SelectModel(d, o);
+  EXPECT_EQ(store.stored, 16);  // 4 groups x 4 folds, each once
+  EXPECT_EQ(store.loaded, 0);
+  EXPECT_EQ(WithoutLastColumn(stored.TableCsv()), WithoutLastColumn(plain.TableCsv()));
+
+  // Every fit from the store: none is run (nothing stored), the table is the same bytes, seconds included
+  // (they are recorded too), and the model (the choice refitted on the whole log) is the same.
+  const SelectionResult replayed = SelectModel(d, o);
+  EXPECT_EQ(store.stored, 16);
+  EXPECT_EQ(store.loaded, 16);
+  EXPECT_EQ(replayed.TableCsv(), stored.TableCsv());
+  EXPECT_EQ(ModelToJson(replayed.model).dump(), ModelToJson(plain.model).dump());
+
+  // The even folds from the store, the odd ones fitted (on 1 thread) and stored: the table but its seconds.
+  MemoryProgress half;
+  for (const auto& [key, fit] : store.fits) {
+    if (key.second % 2 == 0) half.fits.emplace(key, fit);
+  }
+  o.progress = &half;
+  o.num_threads = 1;
+  const SelectionResult resumed = SelectModel(d, o);
+  EXPECT_EQ(half.loaded, 8);
+  EXPECT_EQ(half.stored, 8);
+  EXPECT_EQ(WithoutLastColumn(resumed.TableCsv()), WithoutLastColumn(plain.TableCsv()));
+  for (const auto& [key, fit] : store.fits) {
+    EXPECT_EQ(half.fits.at(key).held_out_rmse, fit.held_out_rmse) << key.first << " fold " << key.second;
+  }
+
+  // A record of the wrong shape is refused before any fit.
+  half.fits.begin()->second.held_out_rmse.pop_back();
+  half.stored = 0;
+  EXPECT_THROW(SelectModel(d, o), InputError);
+  EXPECT_EQ(half.stored, 0);
 }
 
 TEST(SelectKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes) {
