@@ -2,7 +2,8 @@
 // the same model, candidate table and report as the uninterrupted run, the wall times aside (the table's
 // seconds column, the report's *seconds keys). A kill before the first (group, fold) fit finished leaves no
 // progress (the resumed run fits everything); later kills leave OUT.selection-progress.jsonl.partial, whose
-// fits the resumed run takes instead of running them (it says how many). And the refusals: a progress file of
+// fits the resumed run takes instead of running them (it says how many); Ctrl-C keeps that file too. The hook
+// on its own (an in-memory store) gives the same table. And the refusals: a progress file of
 // another log, of other options, or with an edited line is refused in one line with exit 2, nothing written.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -259,6 +260,43 @@ TEST(SelectKill, ResumeFromAFinishedOrTornProgressFileGivesTheSameBytes) {
   EXPECT_TRUE(ReadOutputs(model) == reference);
   EXPECT_EQ(RecordedFits(progress), 8);  // the torn line cut off, the refitted one appended
   EXPECT_FALSE(fs::exists(progress + ".partial"));
+}
+
+// Ctrl-C (SIGINT) after the first fit: exit 130, no output under its final name, the progress file kept and
+// said so; --resume then continues from it to the uninterrupted run's outputs.
+TEST(SelectKill, SigintKeepsTheProgressThatResumeContinues) {
+  const std::string dir = test::FreshDir("t3tune_select_kill_test", "sigint");
+  const std::string model = dir + "/model.json", partial = model + ".selection-progress.jsonl.partial";
+  std::vector<std::string> args = SelectArgs(kLog, model, "2", "1e-8");  // 1 group x 4 folds
+  args.insert(args.end(), {"--threads", "1"});
+  ASSERT_EQ(test::RunProgram(args, dir), 0) << Read(dir + "/stderr.txt");
+  const Outputs reference = ReadOutputs(model);
+
+  int status = 0;
+  for (int attempt = 0; attempt < 3; ++attempt) {  // a run that ended before the signal is started again
+    for (const char* name : {"", ".candidates.csv", ".report.json", ".selection-progress.jsonl"}) {
+      fs::remove(model + name);
+    }
+    const pid_t pid = test::Spawn(args, dir);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(partial) && std::chrono::steady_clock::now() < deadline) ::usleep(2000);
+    ::kill(pid, SIGINT);
+    status = test::Wait(pid);
+    if (status != 0) break;
+  }
+  ASSERT_EQ(status, 130) << Read(dir + "/stderr.txt");
+  EXPECT_NE(Read(dir + "/stderr.txt").find("the finished fits are kept in " + partial + "; --resume continues"),
+            std::string::npos)
+      << Read(dir + "/stderr.txt");
+  EXPECT_FALSE(fs::exists(model));
+  const long recorded = RecordedFits(partial);
+  EXPECT_GE(recorded, 1);
+
+  args.push_back("--resume");
+  ASSERT_EQ(test::RunProgram(args, dir), 0) << Read(dir + "/stderr.txt");
+  EXPECT_EQ(ResumedFits(Read(dir + "/stdout.txt")), recorded);
+  EXPECT_TRUE(ReadOutputs(model) == reference);
+  EXPECT_FALSE(fs::exists(partial));
 }
 
 // Refused in one line, exit 2, before any fit and with every file as it was: a progress file of another log,
