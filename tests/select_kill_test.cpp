@@ -221,6 +221,7 @@ TEST(SelectKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes
     }
 
     std::printf("point %zu: killed at %.2f s, %ld of 16 fits recorded\n", i, delays[i], recorded);
+    std::fflush(stdout);  // before the next fork, whose child would write the buffer again
     std::vector<std::string> resume = SelectArgs(kLog, model);
     resume.insert(resume.end(), {"--threads", "2", "--resume"});
     ASSERT_EQ(test::RunProgram(resume, dir), 0) << "point " << i << ": " << Read(dir + "/stderr.txt");
