@@ -140,6 +140,26 @@ TEST(OutputDirectory, SecondHolderFailsAtOnce) {
   }
 }
 
+TEST(OutputFileLock, SecondHolderFailsAtOnceAndAKilledRunsLockFileIsTakenOver) {
+  const std::string dir = FreshDir("file_lock");
+  const std::string model = dir + "/m.json";
+  {
+    const OutputFileLock first(model, "--out");
+    EXPECT_TRUE(fs::exists(model + ".lock"));
+    try {
+      const OutputFileLock second(model, "--out");
+      FAIL() << "two runs hold one output file";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "--out: '" + model + "' is in use by another t3tune run");
+    }
+  }
+  EXPECT_FALSE(fs::exists(model + ".lock"));  // removed on release
+  // A killed run's lock file: its flock died with the process, so the file alone holds nothing.
+  WriteFileAtomic(model + ".lock", "");
+  { const OutputFileLock after_kill(model, "--out"); }
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
 TEST(OutputFiles, TheSetAppearsTogetherOrNotAtAll) {
   const std::string dir = FreshDir("files");
   {

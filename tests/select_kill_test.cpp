@@ -4,7 +4,8 @@
 // progress (the resumed run fits everything); later kills leave OUT.selection-progress.jsonl.partial, whose
 // fits the resumed run takes instead of running them (it says how many); Ctrl-C keeps that file too. The hook
 // on its own (an in-memory store) gives the same table. And the refusals: a progress file of
-// another log, of other options, or with an edited line is refused in one line with exit 2, nothing written.
+// another log, of other options, or with an edited line, and a second run into an OUT another run is writing,
+// are refused in one line with exit 2, nothing written.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -298,6 +299,52 @@ TEST(SelectKill, SigintKeepsTheProgressThatResumeContinues) {
   EXPECT_EQ(ResumedFits(Read(dir + "/stdout.txt")), recorded);
   EXPECT_TRUE(ReadOutputs(model) == reference);
   EXPECT_FALSE(fs::exists(partial));
+}
+
+// Two runs into one OUT: while the first runs (it holds OUT.lock from before its first fit), a second run, with
+// or without --resume, is refused in one line with exit 2 and touches nothing; the first then ends with the
+// uninterrupted run's outputs. The first is stopped (SIGSTOP) while the second runs, so it cannot finish first.
+TEST(SelectKill, ASecondRunIntoTheSameOutIsRefusedAndTheFirstEndsUnaffected) {
+  const std::string ref = test::FreshDir("t3tune_select_kill_test", "lock_reference");
+  std::vector<std::string> ref_args = SelectArgs(kLog, ref + "/model.json", "2", "1e-8");  // 1 group x 4 folds
+  ref_args.insert(ref_args.end(), {"--threads", "1"});
+  ASSERT_EQ(test::RunProgram(ref_args, ref), 0) << Read(ref + "/stderr.txt");
+  const Outputs reference = ReadOutputs(ref + "/model.json");
+
+  const std::string dir = test::FreshDir("t3tune_select_kill_test", "lock");
+  const std::string first_logs = dir + "/first", second_logs = dir + "/second", out = dir + "/out";
+  const std::string model = out + "/model.json", partial = model + ".selection-progress.jsonl.partial";
+  for (const std::string& d : {first_logs, second_logs, out}) fs::create_directories(d);
+  std::vector<std::string> args = SelectArgs(kLog, model, "2", "1e-8");
+  args.insert(args.end(), {"--threads", "1"});
+  const pid_t first = test::Spawn(args, first_logs);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(partial) && std::chrono::steady_clock::now() < deadline) ::usleep(2000);
+  ::kill(first, SIGSTOP);
+  const bool started = fs::exists(partial) && !fs::exists(model);  // the first is inside its selection
+  std::map<std::string, std::string> before, after;
+  std::vector<std::string> errors;
+  if (started) {
+    before = Snapshot(out);
+    for (const bool resume : {false, true}) {
+      std::vector<std::string> second = args;
+      if (resume) second.push_back("--resume");
+      EXPECT_EQ(test::RunProgram(second, second_logs), 2) << (resume ? "with --resume" : "without --resume");
+      errors.push_back(Read(second_logs + "/stderr.txt"));
+    }
+    after = Snapshot(out);
+  }
+  ::kill(first, SIGCONT);
+  ASSERT_EQ(test::Wait(first), 0) << Read(first_logs + "/stderr.txt");
+  ASSERT_TRUE(started) << "the first run never wrote " << partial;
+  for (const std::string& err : errors) {
+    EXPECT_EQ(err, "t3tune: error: --out: '" + model + "' is in use by another t3tune run\n");
+  }
+  EXPECT_TRUE(after == before) << "a refused run changed the first run's files";
+  EXPECT_TRUE(ReadOutputs(model) == reference);
+  EXPECT_EQ(RecordedFits(model + ".selection-progress.jsonl"), 4);
+  EXPECT_FALSE(fs::exists(partial));
+  EXPECT_FALSE(fs::exists(model + ".lock"));  // removed when the first run released it
 }
 
 // Refused in one line, exit 2, before any fit and with every file as it was: a progress file of another log,

@@ -152,6 +152,8 @@ void RunIdentify(IdentifyCommandOptions o) {
   }
   if (o.resume && !o.select) throw InputError("--resume: only with --select (a single fit has nothing to resume)");
   const IdentLog log = o.choices.ReadLog(o.data_path);
+  // One run at a time writes OUT and the files beside it (its progress file above all): taken before any fit.
+  const OutputFileLock lock(o.out_path, "--out");
   if (bootstrap) {
     const IdentData data = PrepareIdentData(log, options.inputs, options.differentiator, options.split, options.frame);
     const BootstrapResult r = BootstrapEnsemble(data, options, o.bootstrap);

@@ -29,11 +29,12 @@ int ProbeWritable(const fs::path& dir) {
   return 0;
 }
 
-// The directory's inode, locked exclusively without waiting; -1 when another process holds it. Retries when
-// the path was renamed between open and flock, so the lock is on what the path names now.
-int LockDirectory(const std::string& dir, const std::string& what) {
+// The inode `path` names (opened with `open_flags`), locked exclusively without waiting; -1 when another
+// process holds it. Retries when the path was renamed or removed between open and flock, so the lock is on
+// what the path names now.
+int LockInode(const std::string& path, int open_flags, const std::string& what) {
   for (int attempt = 0; attempt < 8; ++attempt) {
-    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    const int fd = ::open(path.c_str(), open_flags | O_CLOEXEC, 0666);
     if (fd < 0) throw InputError(what + ": cannot open (" + std::strerror(errno) + ")");
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
@@ -42,13 +43,30 @@ int LockDirectory(const std::string& dir, const std::string& what) {
       throw InputError(what + ": cannot lock (" + std::strerror(err) + ")");
     }
     struct stat held {}, named {};
-    if (::fstat(fd, &held) == 0 && ::stat(dir.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
+    if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
         held.st_dev == named.st_dev) {
       return fd;
     }
     ::close(fd);
   }
   throw InputError(what + ": keeps being renamed while locking it");
+}
+
+int LockDirectory(const std::string& dir, const std::string& what) {
+  return LockInode(dir, O_RDONLY | O_DIRECTORY, what);
+}
+
+std::string InUseMessage(const std::string& option, const std::string& path) {
+  return option + ": " + QuoteForMessage(path, 200) + " is in use by another t3tune run";
+}
+
+// Creates the parent directories of `path` (the output's location was checked already).
+void CreateParent(const fs::path& path, const std::string& option) {
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  if (ec) {
+    throw InputError(option + ": " + QuoteForMessage(path.string(), 200) + ": cannot create its parent: " + ec.message());
+  }
 }
 
 // A directory cannot replace a file nor a file a directory: refused (before any rename of the set).
@@ -121,10 +139,9 @@ OutputDirectory::OutputDirectory(const std::string& dir, const std::string& opti
   if (!p.has_filename()) p = p.parent_path();  // "out/" -> "out"
   dir_ = p.string();
   staging_ = dir_ + ".partial";
-  const std::string in_use = option + ": " + QuoteForMessage(dir_, 200) + " is in use by another t3tune run";
+  const std::string in_use = InUseMessage(option, dir_);
+  CreateParent(p, option);
   std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  if (ec) throw InputError(option + ": " + QuoteForMessage(dir_, 200) + ": cannot create its parent: " + ec.message());
   if (fs::is_directory(p, ec)) {
     const int fd = LockDirectory(dir_, option + ": " + QuoteForMessage(dir_, 200));
     if (fd < 0) throw InputError(in_use);
@@ -169,6 +186,20 @@ void OutputDirectory::Commit() {
     fs::remove(staging_, ec);
   }
   committed_ = true;
+}
+
+OutputFileLock::OutputFileLock(const std::string& path, const std::string& option) {
+  CheckOutputFile(path, option);
+  lock_path_ = path + ".lock";
+  CreateParent(fs::path(lock_path_), option);
+  fd_ = LockInode(lock_path_, O_RDWR | O_CREAT, option + ": " + QuoteForMessage(lock_path_, 200));
+  if (fd_ < 0) throw InputError(InUseMessage(option, path));
+}
+
+OutputFileLock::~OutputFileLock() {
+  // Removed while still held: a run that opened it meanwhile finds the name gone and locks a new file.
+  ::unlink(lock_path_.c_str());
+  ::close(fd_);
 }
 
 OutputFiles::~OutputFiles() {

@@ -47,6 +47,23 @@ class OutputDirectory {
   bool committed_ = false, keep_on_failure_ = false;
 };
 
+// The lock of a set of output files named after one of them, PATH (identify's model file, its report, table
+// and progress beside it): from construction to destruction an exclusive flock on the file PATH.lock, so a
+// second run writing PATH fails at once with InputError("OPTION: 'PATH' is in use by another t3tune run").
+// The flock dies with its process (also on SIGKILL): a PATH.lock a killed run left holds nothing and the next
+// run takes it. The file is removed on release.
+class OutputFileLock {
+ public:
+  OutputFileLock(const std::string& path, const std::string& option);
+  ~OutputFileLock();
+  OutputFileLock(const OutputFileLock&) = delete;
+  OutputFileLock& operator=(const OutputFileLock&) = delete;
+
+ private:
+  std::string lock_path_;
+  int fd_ = -1;
+};
+
 // A set of output files at arbitrary paths (a model file and its report), written as a whole: Stage(path)
 // names the file to write instead (PATH.partial), Commit() renames every staged file into place after all of
 // them were written. Without Commit every staged file is removed, so no file of the set appears.
