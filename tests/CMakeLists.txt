@@ -28,10 +28,14 @@ add_test(NAME library_guide
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_guide_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(library_guide PROPERTIES TIMEOUT 900)
 
-# The documented closed-loop numbers are asserted to their printed digits only in the build that produced them
-# (tests/documented_build.hpp says why): Release, not instrumented.
-if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT T3TUNE_SANITIZE)
+# The documented numbers are asserted to their printed digits in the builds shown to reproduce their bits
+# (tests/documented_build.hpp): Release and the sanitizer build. The sanitizer build's heaviest tests run a
+# reduced workload (T3TUNE_INSTRUMENTED_BUILD).
+if(CMAKE_BUILD_TYPE STREQUAL "Release" OR T3TUNE_SANITIZE)
   target_compile_definitions(t3tune_tests PRIVATE T3TUNE_DOCUMENTED_NUMBERS_BUILD=1)
+endif()
+if(T3TUNE_SANITIZE)
+  target_compile_definitions(t3tune_tests PRIVATE T3TUNE_INSTRUMENTED_BUILD=1)
 endif()
 
 # The evaluator and closed-loop tests once more per evaluator backend (include/t3tune/fuzzy/evaluator_backend.hpp),

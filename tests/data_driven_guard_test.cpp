@@ -106,7 +106,10 @@ TEST(DataDrivenGuard, GuardedGainsAreNeverWorseOnTheTruthThanTheDefaultsOverFive
 
   std::vector<double> improvement;
   int unguarded_worse = 0, fallbacks = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  // Reduced workload (sanitizer build): seed 1 (the guard accepts) and seed 3 (it falls back).
+  const std::vector<std::uint64_t> seeds =
+      testing::ReducedWorkload() ? std::vector<std::uint64_t>{1, 3} : std::vector<std::uint64_t>{1, 2, 3, 4, 5};
+  for (const std::uint64_t seed : seeds) {
     IdentifySummary es;
     const FlsModel estimator = Identify(ParseIdentLog(FormatCsv(ClosedLoopIdentLog(seed)), "closed-loop robot log"),
                                         EstimatorIdentifyOptions(FlsType::kT3), &es);
@@ -133,14 +136,18 @@ TEST(DataDrivenGuard, GuardedGainsAreNeverWorseOnTheTruthThanTheDefaultsOverFive
     }
     improvement.push_back(1.0 - guarded / default_truth);
   }
-  std::sort(improvement.begin(), improvement.end());
-  std::printf("median truth-cost improvement %.3f\n", improvement[2]);
   EXPECT_GE(unguarded_worse, 1);  // the guard is needed: without it some seed's gains are worse than the defaults
-  EXPECT_GE(improvement[2], 0.15);
-  if (testing::WhyNotTheDocumentedBuild().empty()) {  // docs/results.md's table: seed 3 falls back, median 26.6 %
-    EXPECT_EQ(unguarded_worse, 1);
+  if (testing::WhyNotTheDocumentedBuild().empty()) {
+    EXPECT_EQ(unguarded_worse, 1);  // seed 3, in both workloads
     EXPECT_EQ(fallbacks, 1);
-    EXPECT_NEAR(improvement[2], 0.266, 0.0005);
+  }
+  if (seeds.size() == 5) {
+    std::sort(improvement.begin(), improvement.end());
+    std::printf("median truth-cost improvement %.3f\n", improvement[2]);
+    EXPECT_GE(improvement[2], 0.15);
+    if (testing::WhyNotTheDocumentedBuild().empty()) {  // docs/results.md's table: seed 3 falls back, median 26.6 %
+      EXPECT_NEAR(improvement[2], 0.266, 0.0005);
+    }
   }
 }
 
@@ -212,8 +219,12 @@ GapRow EnsembleAgainstSingleModel(const IdentLog& log, const PlantPtr& true_plan
 }
 
 TEST(DataDrivenEnsemble, GapAgainstTheSingleModelOnTheCaseStudyAndOnMild) {
-  const IdentLog cs = ReadIdentLog(std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv");
-  const GapRow a = EnsembleAgainstSingleModel(cs, std::make_shared<BuiltinPlant>(), true);
+  // Reduced workload (sanitizer build): the `mild` plant only.
+  std::vector<GapRow> rows;
+  if (!testing::ReducedWorkload()) {
+    const IdentLog cs = ReadIdentLog(std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv");
+    rows.push_back(EnsembleAgainstSingleModel(cs, std::make_shared<BuiltinPlant>(), true));
+  }
   DatasetOptions d;
   d.function = PlantFunction::kMild;
   d.process_noise_variance = 0.05;
@@ -222,7 +233,8 @@ TEST(DataDrivenEnsemble, GapAgainstTheSingleModelOnTheCaseStudyAndOnMild) {
   ChainedPlant mild;
   mild.function = PlantFunction::kMild;
   const GapRow m = EnsembleAgainstSingleModel(mild_log, std::make_shared<BuiltinPlant>(mild), false);
-  for (const GapRow& r : {a, m}) {
+  rows.push_back(m);
+  for (const GapRow& r : rows) {
     EXPECT_LE(r.single_truth, r.default_truth);    // the guard: never worse than the defaults
     EXPECT_LE(r.ensemble_truth, r.default_truth);
     // Measured: the quantile-aggregated ensemble narrows the model-to-truth gap on both plants (by 2.6x or
@@ -230,10 +242,13 @@ TEST(DataDrivenEnsemble, GapAgainstTheSingleModelOnTheCaseStudyAndOnMild) {
     EXPECT_LT(std::fabs(r.ensemble_truth - r.ensemble_model), 0.75 * std::fabs(r.single_truth - r.single_model));
   }
   if (testing::WhyNotTheDocumentedBuild().empty()) {  // docs/results.md's ensemble table
-    EXPECT_NEAR(a.single_truth - a.single_model, 0.805, 0.0005);
-    EXPECT_NEAR(a.ensemble_truth - a.ensemble_model, 0.122, 0.0005);
-    EXPECT_NEAR(a.ensemble_truth, 2.016, 0.0005);
-    EXPECT_NEAR(a.single_truth, 2.193, 0.0005);
+    if (rows.size() == 2) {
+      const GapRow& a = rows[0];
+      EXPECT_NEAR(a.single_truth - a.single_model, 0.805, 0.0005);
+      EXPECT_NEAR(a.ensemble_truth - a.ensemble_model, 0.122, 0.0005);
+      EXPECT_NEAR(a.ensemble_truth, 2.016, 0.0005);
+      EXPECT_NEAR(a.single_truth, 2.193, 0.0005);
+    }
     EXPECT_NEAR(m.single_truth - m.single_model, 0.804, 0.0005);
     EXPECT_NEAR(m.ensemble_truth - m.ensemble_model, 0.302, 0.0005);
     EXPECT_NEAR(m.single_truth, 1.482, 0.0005);

@@ -18,6 +18,7 @@
 #include "t3tune/tune/rollout_problem.hpp"
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
+#include "documented_build.hpp"
 #include "workflows/data_driven_guard.hpp"
 #include "workflows/main_job.hpp"
 #include "workflows/table2_experiment.hpp"
@@ -56,7 +57,9 @@ TEST(DataDrivenTuning, GainsTunedOnTheIdentifiedModelLowerTheTruePlantsCost) {
   for (const SpecScenario& s : model.scenarios) {
     ASSERT_EQ(s.config.scenario.plant->Describe().at("kind"), "model") << s.name;  // the tuner never sees F_true
   }
-  model.options.max_evaluations = 150;  // the main job's budget
+  // The main job's budget; a reduced workload (sanitizer build) runs the same flow with 30 evaluations and
+  // checks what holds for any budget (the tuner improves the model's cost, the guard never loses on the truth).
+  model.options.max_evaluations = testing::ReducedWorkload() ? 30 : 150;
   model.options.num_threads = 2;
   RolloutProblem problem(model);
   TuneSummary tune;
@@ -87,7 +90,10 @@ TEST(DataDrivenTuning, GainsTunedOnTheIdentifiedModelLowerTheTruePlantsCost) {
   std::printf("chosen %s; truth cost default %.4f -> tuned on the model %.4f (%.1f %% lower); model %.4f -> %.4f\n",
               selection.candidates[static_cast<size_t>(selection.chosen)].candidate.Name().c_str(), default_truth.cost,
               tuned_truth.cost, 100.0 * lowered, tune.initial_cost(), tune.best_cost());
-  EXPECT_GE(lowered, 0.25);
+  EXPECT_LE(tuned_truth.cost, default_truth.cost);
+  if (!testing::ReducedWorkload()) {
+    EXPECT_GE(lowered, 0.25);
+  }
 }
 
 // Tuning over a bootstrap ensemble of plant models (each model x each spec scenario one scenario of the

@@ -1,24 +1,40 @@
-// Which build reproduces the documented closed-loop numbers to their printed digits.
+// Which builds reproduce the documented numbers to their printed digits, and which run a reduced workload.
 //
-// They are the bits of the build that produced them: Release (-O3). Every evaluator backend gives the same bits
-// (include/t3tune/fuzzy/evaluator_backend.hpp: the evaluator fuses only explicit multiply-adds), so any
-// backend reproduces them. The Debug-type builds (-Og: presets debug and sanitize) are not shown to: their
-// last bits differed before the evaluator was made contraction-free, and that has not been re-checked.
-// A closed loop with a switching control amplifies the last bits to the 4th printed digit and flips runs at
-// the edge of divergence. Tests assert the printed digits only in the documented build, and in every build
-// what holds whatever the last bits (the documented 95 % intervals, outcomes away from the divergence bound).
+// The documented numbers are the bits of a Release (-O3) build. Every evaluator backend gives the same bits
+// (include/t3tune/fuzzy/evaluator_backend.hpp: the evaluator fuses only explicit multiply-adds), and the
+// build types do too: without -march the compiler has no fused multiply-add to contract into, and nothing is
+// built with -ffast-math, so -O2 / -O3 / -Og round the same operations in the same order. The sanitizer build
+// (preset `sanitize`: Debug build type at -O2, ASan + UBSan) is checked to give the same bits by the suite
+// itself: it asserts the documented numbers too. A closed loop with a switching control amplifies any
+// difference in the last bits to the 4th printed digit, so a build that rounded differently would fail here.
+//
+// The sanitizer build runs 3-5x slower; its heaviest tests (over ~30 s in Release) run a reduced workload
+// (fewer seeds or plants, ReducedWorkload()): the same code paths, with the assertions that need the full
+// workload (the aggregate over every seed, the documented table) kept for the full runs.
 #pragma once
 
+#include <cstdlib>
 #include <string>
 
 namespace t3tune::testing {
 
-// "" in the documented build, else why this one is not it.
+// "" in a build that reproduces the documented numbers, else why this one does not.
 inline std::string WhyNotTheDocumentedBuild() {
 #ifndef T3TUNE_DOCUMENTED_NUMBERS_BUILD
-  return "not a Release build: the documented numbers are those of a Release build";
+  return "not a Release or sanitizer build: the documented numbers are those of a Release build";
 #else
   return "";
+#endif
+}
+
+// True in the sanitizer build (T3TUNE_INSTRUMENTED_BUILD), unless T3TUNE_TEST_WORKLOAD=full: the heaviest
+// tests then run a reduced workload.
+inline bool ReducedWorkload() {
+#ifdef T3TUNE_INSTRUMENTED_BUILD
+  const char* workload = std::getenv("T3TUNE_TEST_WORKLOAD");
+  return workload == nullptr || std::string(workload) != "full";
+#else
+  return false;
 #endif
 }
 
