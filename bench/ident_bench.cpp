@@ -26,6 +26,7 @@
 // candidate's RMSE vs F_true on a fresh log over the best candidate's, and the nesting contract of every refit.
 //
 //   build-*/bench/ident_bench --selection-study [--experiments 120] [--max-iterations 10] [--threads 2]
+//                             [--folds 5] [--repeats 1] [--small-grid] [--robot smooth]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -230,46 +231,89 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
   return 0;
 }
 
-// The selection study (workflows/selection_study.hpp) at full size: 3 robots x 5 seeds, the selection's
-// default grid (3 types x 4 MF counts x 3 regularisations x 5 folds), logs of `experiments` x 0.5 s.
-int SelectionStudyBench(int experiments, int max_iterations, int threads) {
-  t3tune::SelectionStudyOptions o;
+// The selection study (workflows/selection_study.hpp): 3 robots x 5 seeds, logs of `experiments` x 0.5 s,
+// the default grid (3 types x 4 MF counts x 3 regularisations) or the test's small one (--small-grid: 2, 3
+// MFs x 1e-8, 1e-2); both choice rules read off the same table (the rule decides no fit).
+int SelectionStudyBench(int experiments, int max_iterations, int threads, int folds, int repeats, bool small_grid,
+                        const std::string& robot) {
+  using namespace t3tune;
+  SelectionStudyOptions o;
+  if (!robot.empty()) o.robots = {robot};
   o.num_experiments = experiments;
   o.selection.base.max_iterations = max_iterations;
   o.selection.num_threads = threads;
-  std::printf("ident_bench --selection-study: %d experiments per log, default grid, %d iterations per fit, %d thread(s)\n",
-              experiments, max_iterations, threads);
+  o.selection.folds = folds;
+  o.selection.repeats = repeats;
+  if (small_grid) {
+    o.selection.mfs = {2, 3};
+    o.selection.regularisations = {1e-8, 1e-2};
+  }
+  std::printf("ident_bench --selection-study: %d experiments per log, %s grid, %d folds x %d repeats, %d iterations per "
+              "fit, %d thread(s)\n",
+              experiments, small_grid ? "small" : "default", folds, repeats, max_iterations, threads);
   const auto start = std::chrono::steady_clock::now();
-  double worst_ratio = 0.0, worst_increase = -1.0;
-  int within = 0, worse_stages = 0, n = 0;
+  const SelectionRule rules[2] = {SelectionRule::kLowestMean, SelectionRule::kOneStandardError};
+  double worst[2] = {0.0, 0.0}, worst_second[2] = {0.0, 0.0}, worst_all[2] = {0.0, 0.0};
+  int within[2] = {0, 0}, within_all[2] = {0, 0}, n = 0;
+  double worst_increase = -1.0, largest_spread = 0.0;
+  int worse_stages = 0;
   for (const std::string& robot : o.robots) {
     for (std::uint64_t seed : o.seeds) {
-      const t3tune::SelectionStudyRow r = t3tune::RunSelectionStudyOne(robot, seed, o);
+      const SelectionStudyRow r = RunSelectionStudyOne(robot, seed, o);
       std::printf("  %s\n", r.Format().c_str());
+      for (int k = 0; k < 2; ++k) {
+        const int c = ChooseCandidate(r.table, rules[k], folds);
+        std::printf("    %-18s %-26s vs F_true ratio %.3f, second fresh log %.3f; vs y %.3f, second %.3f\n",
+                    SelectionRuleToString(rules[k]), r.table[static_cast<size_t>(c)].candidate.Name().c_str(), r.Ratio(c),
+                    r.SecondRatio(c), r.TargetRatio(c), r.SecondTargetRatio(c));
+        worst[k] = std::max(worst[k], r.Ratio(c));
+        worst_second[k] = std::max(worst_second[k], r.SecondRatio(c));
+        worst_all[k] = std::max(worst_all[k], r.TargetRatio(c));
+        within[k] += r.Ratio(c) <= 1.10 ? 1 : 0;
+        within_all[k] += r.TargetRatio(c) <= 1.10 ? 1 : 0;
+        largest_spread = std::max(largest_spread, std::fabs(r.SecondRatio(c) / r.Ratio(c) - 1.0));
+      }
+      if (r.Ratio() > 1.10) {  // the table behind a miss
+        for (size_t i = 0; i < r.table.size(); ++i) {
+          const CandidateResult& c = r.table[i];
+          std::printf("      %-26s %4d parameters: CV %.4f +- %.4f, fresh vs y %.4f, vs F_true %.4f\n",
+                      c.candidate.Name().c_str(), c.num_parameters, c.mean_rmse, c.std_rmse, r.fresh_rmse[i],
+                      r.truth_rmse[i]);
+        }
+      }
       std::fflush(stdout);
-      worst_ratio = std::max(worst_ratio, r.Ratio());
       worst_increase = std::max(worst_increase, r.worst_stage_train_increase);
       worse_stages += r.stages_worse_than_start;
-      within += r.Ratio() <= 1.10 ? 1 : 0;
       ++n;
     }
   }
-  std::printf("  within 10 %% of the best candidate: %d of %d (worst ratio %.3f); largest stage-to-stage training "
-              "increase %.3g; stages worse than their start on validation: %d; %.1f s\n",
-              within, n, worst_ratio, worst_increase, worse_stages, WallSeconds(start));
+  for (int k = 0; k < 2; ++k) {
+    std::printf("  %-18s within 10 %% of the best candidate: %d of %d (worst ratio %.3f, on the second fresh log "
+                "%.3f); vs y: %d of %d (worst %.3f)\n",
+                SelectionRuleToString(rules[k]), within[k], n, worst[k], worst_second[k], within_all[k], n, worst_all[k]);
+  }
+  std::printf("  largest ratio change between the two fresh logs %.3f; largest stage-to-stage training increase %.3g; "
+              "stages worse than their start on validation: %d; %.1f s\n",
+              largest_spread, worst_increase, worse_stages, WallSeconds(start));
   return 0;
 }
 
 int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--selection-study") == 0) {
-      int experiments = 120, iterations = 10, threads = 2;
-      for (int k = a + 1; k + 1 < argc; k += 2) {
+      int experiments = 120, iterations = 10, threads = 2, folds = 5, repeats = 1;
+      bool small_grid = false;
+      std::string robot;
+      for (int k = a + 1; k < argc; ++k) small_grid = small_grid || std::strcmp(argv[k], "--small-grid") == 0;
+      for (int k = a + 1; k + 1 < argc; ++k) {
+        if (std::strcmp(argv[k], "--folds") == 0) folds = std::atoi(argv[k + 1]);
+        if (std::strcmp(argv[k], "--repeats") == 0) repeats = std::atoi(argv[k + 1]);
+        if (std::strcmp(argv[k], "--robot") == 0) robot = argv[k + 1];
         if (std::strcmp(argv[k], "--experiments") == 0) experiments = std::atoi(argv[k + 1]);
         if (std::strcmp(argv[k], "--max-iterations") == 0) iterations = std::atoi(argv[k + 1]);
         if (std::strcmp(argv[k], "--threads") == 0) threads = std::atoi(argv[k + 1]);
       }
-      return SelectionStudyBench(experiments, iterations, threads);
+      return SelectionStudyBench(experiments, iterations, threads, folds, repeats, small_grid, robot);
     }
   }
   for (int a = 1; a < argc; ++a) {

@@ -22,4 +22,8 @@ inline std::string WhyNotTheDocumentedBuild() {
 #endif
 }
 
+// True in the builds that are not the documented one (sanitizer, Debug-type): heavy tests scale their budgets
+// down there.
+inline bool InstrumentedBuild() { return !WhyNotTheDocumentedBuild().empty(); }
+
 }  // namespace t3tune::testing

@@ -28,6 +28,7 @@
 #include "t3tune/ident/ident_log.hpp"
 #include "t3tune/ident/model_selection.hpp"
 #include "t3tune/io/model_file.hpp"
+#include "documented_build.hpp"
 #include "workflows/selection_study.hpp"
 
 namespace t3tune {
@@ -43,7 +44,7 @@ IdentLog RobotLog(const char* robot, std::uint64_t seed, int experiments) {
 }
 
 
-constexpr int kStudyExperiments = 40;  // 0.5 s each: about 2 000 samples per log
+constexpr int kStudyExperiments = 120;  // 0.5 s each: about 6 000 samples per log
 
 SelectionOptions SmallGrid() {
   SelectionOptions o;
@@ -53,32 +54,6 @@ SelectionOptions SmallGrid() {
   o.folds = 4;
   o.base.max_iterations = 10;
   return o;
-}
-
-// Returns the chosen candidate's fresh RMSE over the best fresh RMSE among the candidates.
-double FreshRatio(const IdentLog& log, const IdentLog& fresh_log, const SelectionOptions& o, std::string* line) {
-  const IdentData d = PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split);
-  const IdentData fresh = PrepareIdentData(fresh_log, o.base.inputs, o.base.differentiator, o.base.split);
-  const SelectionResult r = SelectModel(d, o);
-  double best = 1e300, chosen = 0.0;
-  std::string best_name;
-  for (size_t i = 0; i < r.candidates.size(); ++i) {
-    IdentifySummary s;
-    const FlsModel m = FitIdentData(d, CandidateOptions(o.base, r.candidates[i].candidate), &s);
-    const double rmse = TruthRmse(m, fresh);
-    if (rmse < best) {
-      best = rmse;
-      best_name = r.candidates[i].candidate.Name();
-    }
-    if (static_cast<int>(i) == r.chosen) chosen = rmse;
-  }
-  // The chosen candidate's refit is SelectModel's final fit: the same model.
-  EXPECT_EQ(TruthRmse(r.model, fresh), chosen) << log.source;
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%-22s chosen %-26s fresh %.4f | best %-26s %.4f", log.source.c_str(),
-                r.candidates[static_cast<size_t>(r.chosen)].candidate.Name().c_str(), chosen, best_name.c_str(), best);
-  *line = buf;
-  return chosen / best;
 }
 
 // The cross-validation numbers recomputed here from the fold assignment: each fold's training set built
@@ -127,55 +102,81 @@ TEST(IdentSelection, FoldRmsesMatchAnIndependentRecomputation) {
   for (const CandidateResult& c : r.candidates) EXPECT_GE(c.mean_rmse, r.candidates[static_cast<size_t>(r.chosen)].mean_rmse);
 }
 
-// Whether the choice holds on data the selection never saw: every candidate refitted on the whole committed
-// log and scored against F_true on a fresh log of the same plant. (On 600-sample logs of the synthetic
-// robots this does not hold to 10 %: bench/ident_bench.cpp prints that study.)
-TEST(IdentSelection, CaseStudyLogChoiceGeneralises) {
+constexpr int kFreshExperiments = 200;  // of each yardstick log: ~10 000 samples
+
+// What the two tests below assert of a study row: the chosen refit is the selection's model, and the nesting
+// contract on every refit (training RMSE T3 <= T2 <= T1 along the stages, the embedding keeping the
+// output to the last bits of the type reduction, IdentNesting: 1e-12; no stage worse than its start on
+// the validation blocks).
+void ExpectStudyRowHolds(const SelectionStudyRow& r, int candidates) {
+  EXPECT_EQ(r.refits, candidates) << r.Format();
+  EXPECT_TRUE(r.chosen_is_final_fit) << r.Format();
+  EXPECT_LE(r.worst_stage_train_increase, 1e-12) << r.Format();
+  EXPECT_EQ(r.stages_worse_than_start, 0) << r.Format();
+}
+
+// The committed case-study logs (inputs z1, z2, z3, t): every candidate refitted on the whole log and
+// scored on two fresh logs of the same plant and noise (the generator's case study, seeds 2 and 3; the
+// committed logs are seed 1, datasets/README.md). 40 experiments like the committed logs, not more: t is a
+// model input, and a longer fresh log would score every candidate on times the log never reached.
+TEST(IdentSelection, CaseStudyLogsChoiceWithinTenPercentOfTheBestOnFreshLogs) {
   SelectionOptions o = SmallGrid();
   o.base.inputs = {"z1", "z2", "z3", "t"};
-  const IdentLog log = ReadIdentLog(std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv");
-  // Fresh data of the same plant and noise: the generator's case study with another seed (the committed
-  // log is seed 1, datasets/README.md).
-  DatasetOptions g;
-  g.process_noise_variance = 0.05;
-  g.seed = 2;
-  const IdentLog fresh = ParseIdentLog(FormatCsv(GenerateDataset(g)), "case study seed 2");
-  std::string line;
-  const double ratio = FreshRatio(log, fresh, o, &line);
-  std::printf("%s\n", line.c_str());
-  EXPECT_LE(ratio, 1.10) << line;
+  for (const double variance : {0.0, 0.05, 0.1}) {
+    const std::string name = variance == 0.0 ? "0" : variance == 0.05 ? "0.05" : "0.1";
+    const IdentLog log = ReadIdentLog(std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var" + name + ".csv");
+    std::vector<IdentData> fresh;
+    for (std::uint64_t seed : {2, 3}) {
+      DatasetOptions g;
+      g.process_noise_variance = variance;
+      g.seed = seed;
+      fresh.push_back(PrepareIdentData(ParseIdentLog(FormatCsv(GenerateDataset(g)), "case study seed " + std::to_string(seed)),
+                                       o.base.inputs, o.base.differentiator, o.base.split));
+    }
+    const SelectionStudyRow r =
+        ScoreSelection(PrepareIdentData(log, o.base.inputs, o.base.differentiator, o.base.split), fresh[0], fresh[1], o);
+    std::printf("%s\n", r.Format().c_str());
+    ExpectStudyRowHolds(r, 12);
+    EXPECT_LE(r.Ratio(), 1.10) << r.Format();
+    EXPECT_LE(r.SecondRatio(), 1.10) << r.Format();
+  }
 }
 
 // Robots of other shapes than the case study (workflows/selection_study.hpp): 3 synthetic robots (smooth,
-// with a saturation, with a product term) x 5 data seeds, 40 experiments (~2 000 samples) each, every
-// candidate of the small grid refitted on the whole log. Asserted: the nesting contract on every refit
-// (training RMSE T3 <= T2 <= T1 along the stages, no stage worse than its start on the validation blocks).
-// Printed, NOT asserted (it does not hold at this size, docs/identification.md): the chosen candidate's RMSE
-// over the best candidate's, on the refits' validation blocks and on a fresh log against F_true.
-// bench/ident_bench --selection-study runs the full grid on longer logs.
-TEST(IdentSelection, NestingHoldsOnEveryRefitOfThreeSyntheticRobotsOverFiveSeeds) {
+// with a saturation, with a product term) x 5 data seeds, 120 experiments (~6 000 samples) each, every
+// candidate of the small grid refitted on the whole log and scored against F_true on two fresh logs of 200
+// experiments. Asserted: the choice within 10 % of the best candidate tried in at least 14 of the 15 logs,
+// on each fresh log (the one miss, smooth seed 3, with its numbers: docs/identification.md). In the
+// instrumented builds (sanitizer, Debug: several times slower, other last bits) seed 1 of each robot only,
+// with the nesting contract asserted and the ratios printed.
+TEST(IdentSelection, ChoiceWithinTenPercentOfTheBestOnThreeSyntheticRobotsOverFiveSeeds) {
   SelectionStudyOptions o;
   o.num_experiments = kStudyExperiments;
+  o.fresh_experiments = kFreshExperiments;
   o.selection = SmallGrid();
+  o.selection.folds = 5;
   o.selection.num_threads = 2;
-  int rows = 0, validation_within = 0, fresh_within = 0;
+  const bool instrumented = testing::InstrumentedBuild();
+  if (instrumented) o.seeds = {1};
+  int rows = 0, within = 0, second_within = 0;
+  double worst = 0.0;
   for (const std::string& robot : o.robots) {
     for (std::uint64_t seed : o.seeds) {
       const SelectionStudyRow r = RunSelectionStudyOne(robot, seed, o);
       std::printf("%s\n", r.Format().c_str());
-      EXPECT_EQ(r.refits, 12) << r.Format();  // 3 types x 2 MF counts x 2 regularisations
-      // The embedding keeps the output up to the last bits of the type reduction (IdentNesting: 1e-12).
-      EXPECT_LE(r.worst_stage_train_increase, 1e-12) << r.Format();
-      EXPECT_EQ(r.stages_worse_than_start, 0) << r.Format();
-      validation_within += r.ValidationRatio() <= 1.10 ? 1 : 0;
-      fresh_within += r.Ratio() <= 1.10 ? 1 : 0;
+      ExpectStudyRowHolds(r, 12);  // 3 types x 2 MF counts x 2 regularisations
+      within += r.Ratio() <= 1.10 ? 1 : 0;
+      second_within += r.SecondRatio() <= 1.10 ? 1 : 0;
+      worst = std::max(worst, r.Ratio());
       ++rows;
     }
   }
+  std::printf("chosen within 10 %% of the best candidate on F_true: %d of %d (second fresh log %d), worst ratio %.3f\n",
+              within, rows, second_within, worst);
+  if (instrumented) return;
   EXPECT_EQ(rows, 15);
-  std::printf("chosen within 10 %% of the best candidate: on the validation blocks in %d of %d logs, on the fresh "
-              "log vs F_true in %d of %d\n",
-              validation_within, rows, fresh_within, rows);
+  EXPECT_GE(within, 14);
+  EXPECT_GE(second_within, 14);
 }
 
 std::string WithoutLastColumn(const std::string& csv) {

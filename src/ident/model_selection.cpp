@@ -48,6 +48,36 @@ IdentData FoldData(const IdentData& d, const std::vector<int>& fold_of_sample, i
 
 }  // namespace
 
+const char* SelectionRuleToString(SelectionRule rule) {
+  return rule == SelectionRule::kLowestMean ? "lowest-mean" : "one-standard-error";
+}
+
+int ChooseCandidate(const std::vector<CandidateResult>& candidates, SelectionRule rule, int folds) {
+  int best = -1;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const CandidateResult& c = candidates[i];
+    if (!c.evaluated || !std::isfinite(c.mean_rmse)) continue;
+    if (best < 0 || c.mean_rmse < candidates[static_cast<size_t>(best)].mean_rmse ||
+        (c.mean_rmse == candidates[static_cast<size_t>(best)].mean_rmse &&
+         c.num_parameters < candidates[static_cast<size_t>(best)].num_parameters)) {
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0 || rule == SelectionRule::kLowestMean) return best;
+  const CandidateResult& b = candidates[static_cast<size_t>(best)];
+  const double bound = b.mean_rmse + b.std_rmse / std::sqrt(static_cast<double>(folds));
+  int chosen = best;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const CandidateResult& c = candidates[i];
+    if (!c.evaluated || !(c.mean_rmse <= bound)) continue;
+    const CandidateResult& k = candidates[static_cast<size_t>(chosen)];
+    if (c.num_parameters < k.num_parameters || (c.num_parameters == k.num_parameters && c.mean_rmse < k.mean_rmse)) {
+      chosen = static_cast<int>(i);
+    }
+  }
+  return chosen;
+}
+
 std::string SelectionCandidate::Name() const {
   return std::string(FlsTypeToString(type)) + " " + std::to_string(mfs) + "mf reg=" + Num(regularisation) + " " +
          IdentMethodToString(method) + (consequents == ConsequentOrder::kConstant ? "" : " first-order");
@@ -72,6 +102,7 @@ bool SelectionOptions::IsValid(std::string* why) const {
     }
   }
   if (folds < 2) return Fail(why, "SelectionOptions::folds = " + std::to_string(folds) + "; must be >= 2");
+  if (repeats < 1) return Fail(why, "SelectionOptions::repeats = " + std::to_string(repeats) + "; must be >= 1");
   if (max_fits < 0) return Fail(why, "SelectionOptions::max_fits must be >= 0");
   if (num_threads < 1) return Fail(why, "SelectionOptions::num_threads must be >= 1");
   return true;
@@ -156,9 +187,15 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
                      " names but the data has " + std::to_string(d.NumInputs()) + " inputs");
   }
   SelectionResult r;
-  const std::vector<int> fold_of_sample = AssignFolds(d, o, &r.fold_of_block);
+  // Held-out folds of every repeat, repeat-major: fold_data[r * folds + f].
   std::vector<IdentData> fold_data;
-  for (int f = 0; f < o.folds; ++f) fold_data.push_back(FoldData(d, fold_of_sample, f));
+  for (int rep = 0; rep < o.repeats; ++rep) {
+    SelectionOptions dealt = o;
+    dealt.seed = o.seed + static_cast<std::uint64_t>(rep);
+    const std::vector<int> fold_of_sample = AssignFolds(d, dealt, rep == 0 ? &r.fold_of_block : nullptr);
+    for (int f = 0; f < o.folds; ++f) fold_data.push_back(FoldData(d, fold_of_sample, f));
+  }
+  const int num_folds = static_cast<int>(fold_data.size());
 
   // Groups: one nested fit per (MFs, regularisation, method) up to the richest type asked for, in
   // increasing order of parameter count (then as listed).
@@ -184,7 +221,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
   }
   std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.parameters < b.parameters; });
   // Stages of the nested chain, plus the T3 stage's second fit from the grid (identify.hpp).
-  const long fits_per_group = static_cast<long>(o.folds) * (StageOf(richest) + 1 + (richest == FlsType::kT3 ? 1 : 0));
+  const long fits_per_group = static_cast<long>(num_folds) * (StageOf(richest) + 1 + (richest == FlsType::kT3 ? 1 : 0));
   for (Group& g : groups) {
     if (o.max_fits == 0 || r.fits + fits_per_group <= o.max_fits) {
       g.run = true;
@@ -194,7 +231,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
   std::vector<std::pair<int, int>> tasks;  // (group, fold)
   for (size_t g = 0; g < groups.size(); ++g) {
     if (!groups[g].run) continue;
-    for (int f = 0; f < o.folds; ++f) tasks.push_back({static_cast<int>(g), f});
+    for (int f = 0; f < num_folds; ++f) tasks.push_back({static_cast<int>(g), f});
   }
   std::vector<IdentifySummary> summaries(tasks.size());
   std::vector<std::string> errors(tasks.size());
@@ -262,18 +299,7 @@ SelectionResult SelectModel(const IdentData& d, const SelectionOptions& o) {
       }
     }
   }
-  for (size_t i = 0; i < r.candidates.size(); ++i) {
-    const CandidateResult& c = r.candidates[i];
-    if (!c.evaluated || !std::isfinite(c.mean_rmse)) continue;
-    if (r.chosen < 0) {
-      r.chosen = static_cast<int>(i);
-      continue;
-    }
-    const CandidateResult& best = r.candidates[static_cast<size_t>(r.chosen)];
-    if (c.mean_rmse < best.mean_rmse || (c.mean_rmse == best.mean_rmse && c.num_parameters < best.num_parameters)) {
-      r.chosen = static_cast<int>(i);
-    }
-  }
+  r.chosen = ChooseCandidate(r.candidates, o.rule, o.folds);
   if (r.chosen < 0) {
     throw InputError(d.source + ": no candidate was evaluated within the budget of " + std::to_string(o.max_fits) +
                      " fits (one candidate group needs " + std::to_string(fits_per_group) + ")");

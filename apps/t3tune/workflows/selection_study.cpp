@@ -3,20 +3,34 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "t3tune/fuzzy/fls_evaluator.hpp"
 #include "t3tune/ident/dataset_generator.hpp"
 #include "t3tune/ident/ident_log.hpp"
+#include "t3tune/io/model_file.hpp"
 
 namespace t3tune {
 namespace {
 
-IdentLog RobotLog(const std::string& robot, std::uint64_t seed, const SelectionStudyOptions& o) {
+IdentLog RobotLog(const std::string& robot, std::uint64_t seed, int experiments, const SelectionStudyOptions& o) {
   DatasetOptions g;
-  g.num_experiments = o.num_experiments;
+  g.num_experiments = experiments;
   g.process_noise_variance = o.process_noise_variance;
   g.seed = seed;
   return ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot(robot))), robot + " seed " + std::to_string(seed));
+}
+
+// RMSE of the model against the target y (the differentiated measured z3) over every sample.
+double TargetRmse(const FlsModel& model, const IdentData& data) {
+  FlsEvaluator eval(model);
+  double sum = 0.0;
+  for (int k = 0; k < data.NumSamples(); ++k) {
+    const double e = eval.Evaluate(&data.x[static_cast<size_t>(k) * static_cast<size_t>(data.NumInputs())]) -
+                     data.y[static_cast<size_t>(k)];
+    sum += e * e;
+  }
+  return std::sqrt(sum / data.NumSamples());
 }
 
 double ReturnedTrain(const IdentifySummary::Stage& s) { return s.kept_start ? s.initial_train_rmse : s.fitted_train_rmse; }
@@ -24,51 +38,69 @@ double ReturnedValidation(const IdentifySummary::Stage& s) {
   return s.kept_start ? s.initial_validation_rmse : s.fitted_validation_rmse;
 }
 
+double RatioOf(const std::vector<double>& rmse, int index) {
+  if (index < 0 || rmse.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return rmse[static_cast<size_t>(index)] / *std::min_element(rmse.begin(), rmse.end());
+}
+
 }  // namespace
 
+double SelectionStudyRow::TargetRatio(int index) const { return RatioOf(fresh_rmse, index < 0 ? chosen : index); }
+double SelectionStudyRow::SecondTargetRatio(int index) const { return RatioOf(second_rmse, index < 0 ? chosen : index); }
+double SelectionStudyRow::Ratio(int index) const { return RatioOf(truth_rmse, index < 0 ? chosen : index); }
+double SelectionStudyRow::SecondRatio(int index) const {
+  return RatioOf(second_truth_rmse, index < 0 ? chosen : index);
+}
+
 std::string SelectionStudyRow::Format() const {
+  const size_t best = static_cast<size_t>(std::min_element(truth_rmse.begin(), truth_rmse.end()) - truth_rmse.begin());
   char buf[480];
   std::snprintf(buf, sizeof buf,
-                "%-10s seed %2llu %5d samples: chosen %-24s | validation %.4f, best %-24s %.4f, ratio %.3f | "
-                "fresh vs F_true %.4f, best %-24s %.4f, ratio %.3f",
-                robot.c_str(), static_cast<unsigned long long>(seed), num_samples, chosen.c_str(),
-                chosen_validation_rmse, best_on_validation.c_str(), best_validation_rmse, ValidationRatio(),
-                chosen_fresh_rmse, best.c_str(), best_fresh_rmse, Ratio());
+                "%-10s seed %2llu %5d samples: chosen %-24s %.4f | best %-24s %.4f | vs F_true ratio %.3f (second "
+                "fresh log %.3f) | vs y ratio %.3f (second %.3f)",
+                robot.c_str(), static_cast<unsigned long long>(seed), num_samples,
+                table[static_cast<size_t>(chosen)].candidate.Name().c_str(), truth_rmse[static_cast<size_t>(chosen)],
+                table[best].candidate.Name().c_str(), truth_rmse[best], Ratio(), SecondRatio(), TargetRatio(),
+                SecondTargetRatio());
   return buf;
 }
 
 SelectionStudyRow RunSelectionStudyOne(const std::string& robot, std::uint64_t seed, const SelectionStudyOptions& o) {
   const SelectionOptions& so = o.selection;
-  const IdentData d = PrepareIdentData(RobotLog(robot, seed, o), so.base.inputs, so.base.differentiator, so.base.split);
-  const IdentData fresh =
-      PrepareIdentData(RobotLog(robot, seed + 1000, o), so.base.inputs, so.base.differentiator, so.base.split);
-  const SelectionResult r = SelectModel(d, so);
-  SelectionStudyRow row;
+  auto prepare = [&](const IdentLog& log) {
+    return PrepareIdentData(log, so.base.inputs, so.base.differentiator, so.base.split);
+  };
+  SelectionStudyRow row = ScoreSelection(prepare(RobotLog(robot, seed, o.num_experiments, o)),
+                                         prepare(RobotLog(robot, seed + 1000, o.fresh_experiments, o)),
+                                         prepare(RobotLog(robot, seed + 2000, o.fresh_experiments, o)), so);
   row.robot = robot;
   row.seed = seed;
+  return row;
+}
+
+SelectionStudyRow ScoreSelection(const IdentData& d, const IdentData& fresh, const IdentData& second,
+                                 const SelectionOptions& so) {
+  const SelectionResult r = SelectModel(d, so);
+  SelectionStudyRow row;
+  row.robot = d.source;
   row.num_samples = d.NumSamples();
-  row.chosen = r.candidates[static_cast<size_t>(r.chosen)].candidate.Name();
-  row.chosen_cv_rmse = r.candidates[static_cast<size_t>(r.chosen)].mean_rmse;
-  row.best_fresh_rmse = row.best_validation_rmse = HUGE_VAL;
+  row.table = r.candidates;
+  row.chosen = r.chosen;
   for (size_t i = 0; i < r.candidates.size(); ++i) {
-    if (!r.candidates[i].evaluated) continue;
+    if (!r.candidates[i].evaluated) {  // skipped by a budget: never the best
+      for (auto* v : {&row.fresh_rmse, &row.second_rmse, &row.truth_rmse, &row.second_truth_rmse}) v->push_back(HUGE_VAL);
+      continue;
+    }
     IdentifyOptions fit = CandidateOptions(so.base, r.candidates[i].candidate);
     fit.num_threads = so.num_threads;
     IdentifySummary s;
-    const double rmse = TruthRmse(FitIdentData(d, fit, &s), fresh);
+    const FlsModel m = FitIdentData(d, fit, &s);
+    row.fresh_rmse.push_back(TargetRmse(m, fresh));
+    row.second_rmse.push_back(TargetRmse(m, second));
+    row.truth_rmse.push_back(TruthRmse(m, fresh));
+    row.second_truth_rmse.push_back(TruthRmse(m, second));
+    if (static_cast<int>(i) == r.chosen) row.chosen_is_final_fit = ModelToJson(m) == ModelToJson(r.model);
     ++row.refits;
-    if (rmse < row.best_fresh_rmse) {
-      row.best_fresh_rmse = rmse;
-      row.best = r.candidates[i].candidate.Name();
-    }
-    if (static_cast<int>(i) == r.chosen) {
-      row.chosen_fresh_rmse = rmse;
-      row.chosen_validation_rmse = s.validation_rmse;
-    }
-    if (s.validation_rmse < row.best_validation_rmse) {
-      row.best_validation_rmse = s.validation_rmse;
-      row.best_on_validation = r.candidates[i].candidate.Name();
-    }
     for (size_t k = 0; k < s.stages.size(); ++k) {
       const IdentifySummary::Stage& st = s.stages[k];
       if (k > 0) {

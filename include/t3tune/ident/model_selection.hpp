@@ -20,7 +20,8 @@
 // stage, two for a T3 stage, which also fits from the grid);
 // the groups are run in increasing order of parameter count and a group that would exceed the budget is
 // skipped whole (its candidates are reported as not evaluated).
-// Choice: the lowest mean RMSE over the folds (ties: fewer parameters). The chosen candidate is then
+// Choice: SelectionOptions::rule (default the lowest mean RMSE; the one-standard-error rule chose worse on
+// the synthetic robots, docs/identification.md). The chosen candidate is then
 // refitted on the whole log with o.base (its split: validation blocks for the keep-the-better rule).
 // Threads: OpenMP over (group, fold) fits, each fit single-threaded, started largest group first; results
 // are stored by index, so the table and the model are the same bytes for any thread count (the seconds
@@ -48,6 +49,14 @@ struct SelectionCandidate {
   std::string Name() const;  // e.g. "t2 3mf reg=0.0001 equation" (" first-order" appended for those)
 };
 
+// How the table picks its candidate. kLowestMean: the lowest mean RMSE over the folds (ties: fewer
+// parameters). kOneStandardError: the candidate with the fewest parameters whose mean is within one
+// standard error of the lowest mean (ties: the lower mean), the standard error being the sample standard
+// deviation of the best candidate's fold RMSEs over sqrt(folds) (with repeats: of all its folds' RMSEs, still
+// over sqrt(folds): the repeats re-deal the same samples, they are not independent data).
+enum class SelectionRule { kLowestMean, kOneStandardError };
+const char* SelectionRuleToString(SelectionRule rule);
+
 struct SelectionOptions {
   IdentifyOptions base;  // inputs, differentiator, split, iterations, ... of every fit
   std::vector<FlsType> types = {FlsType::kT1, FlsType::kT2, FlsType::kT3};
@@ -58,7 +67,11 @@ struct SelectionOptions {
   // first-order is among them).
   std::vector<ConsequentOrder> consequents = {ConsequentOrder::kConstant};
   int folds = 5;            // >= 2
-  std::uint64_t seed = 1;   // block shuffle
+  // Repeated cross-validation: the blocks are dealt to the folds `repeats` times (shuffle seeds seed,
+  // seed + 1, ...), every candidate is scored on all repeats x folds held-out folds.
+  int repeats = 1;          // >= 1
+  std::uint64_t seed = 1;   // block shuffle of the first repeat
+  SelectionRule rule = SelectionRule::kLowestMean;
   long max_fits = 0;        // budget in Levenberg-Marquardt fits; 0: no limit
   int num_threads = 1;
   // Run the (group, fold) fits largest group first (false: in the table's order of parameter count, the
@@ -71,7 +84,7 @@ struct CandidateResult {
   SelectionCandidate candidate;
   int num_parameters = 0;
   bool evaluated = false;           // false: skipped by the budget
-  std::vector<double> fold_rmse;    // RMSE vs y on each held-out fold
+  std::vector<double> fold_rmse;    // RMSE vs y on each held-out fold (repeat-major: repeat r's fold f at r * folds + f)
   double mean_rmse = 0.0, std_rmse = 0.0;  // over the folds (std: sample standard deviation)
   double seconds = 0.0;             // wall time of its stage over all folds
 };
@@ -79,7 +92,7 @@ struct CandidateResult {
 struct SelectionResult {
   std::vector<CandidateResult> candidates;
   int chosen = -1;                  // index into candidates
-  std::vector<int> fold_of_block;   // fold of each block (block = floor((t - t_0) / block_seconds))
+  std::vector<int> fold_of_block;   // fold of each block in the first repeat (block = floor((t - t_0) / block_seconds))
   long fits = 0;                    // Levenberg-Marquardt fits run
   IdentifyOptions chosen_options;   // o.base with the chosen candidate's settings
   FlsModel model;                   // the chosen candidate refitted on the whole log
@@ -96,6 +109,9 @@ struct SelectionResult {
 // data.source) when the log has fewer blocks than folds, or when a fold has no excitation (a model input
 // constant over the fold's samples, or the target constant).
 std::vector<int> AssignFolds(const IdentData& data, const SelectionOptions& options, std::vector<int>* fold_of_block);
+
+// The index of the candidate `rule` picks among the evaluated ones with a finite mean, or -1 when none.
+int ChooseCandidate(const std::vector<CandidateResult>& candidates, SelectionRule rule, int folds);
 
 // Throws InputError for invalid options or data (checked before any fit).
 SelectionResult SelectModel(const IdentData& data, const SelectionOptions& options);
