@@ -216,6 +216,51 @@ TEST(IdentSelection, SameBytesForOneAndTwoThreads) {
   EXPECT_NE(one.fold_of_block, other.fold_of_block);
 }
 
+// Repeated cross-validation: repeat 0 is the plain k-fold run (same seed), repeat 1 the deal of seed + 1.
+TEST(IdentSelection, RepeatsAppendTheFoldsOfTheNextSeed) {
+  SelectionOptions o = SmallGrid();
+  o.types = {FlsType::kT1};
+  o.mfs = {2};
+  o.regularisations = {1e-2};
+  o.folds = 3;
+  const IdentData d = PrepareIdentData(RobotLog("product", 4, 10), o.base.inputs, o.base.differentiator, o.base.split);
+  const SelectionResult once = SelectModel(d, o);
+  o.repeats = 2;
+  const SelectionResult twice = SelectModel(d, o);
+  o.repeats = 1;
+  o.seed = 2;
+  const SelectionResult next = SelectModel(d, o);
+  ASSERT_EQ(twice.candidates[0].fold_rmse.size(), 6u);
+  EXPECT_EQ(twice.fits, 2 * once.fits);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_EQ(twice.candidates[0].fold_rmse[static_cast<size_t>(f)], once.candidates[0].fold_rmse[static_cast<size_t>(f)]);
+    EXPECT_EQ(twice.candidates[0].fold_rmse[static_cast<size_t>(3 + f)], next.candidates[0].fold_rmse[static_cast<size_t>(f)]);
+  }
+  EXPECT_EQ(twice.fold_of_block, once.fold_of_block);
+}
+
+// The two choice rules on a hand-made table (means, standard deviations over 4 folds: standard error
+// std / 2). Lowest mean: c (0.100). One standard error: the bound is 0.100 + 0.02 / 2 = 0.110; a (0.108,
+// 10 parameters) is the simplest within it; b (0.105) has more parameters, d (0.111, 5 parameters) is out.
+TEST(IdentSelection, ChoiceRulesOnAHandMadeTable) {
+  auto row = [](double mean, double std, int parameters) {
+    CandidateResult c;
+    c.evaluated = true;
+    c.mean_rmse = mean;
+    c.std_rmse = std;
+    c.num_parameters = parameters;
+    return c;
+  };
+  const std::vector<CandidateResult> table = {row(0.108, 0.01, 10), row(0.105, 0.01, 20), row(0.100, 0.02, 40),
+                                              row(0.111, 0.01, 5)};
+  EXPECT_EQ(ChooseCandidate(table, SelectionRule::kLowestMean, 4), 2);
+  EXPECT_EQ(ChooseCandidate(table, SelectionRule::kOneStandardError, 4), 0);
+  std::vector<CandidateResult> skipped = table;
+  skipped[2].evaluated = false;  // the best is now b (0.105 + 0.01 / 2 = 0.110): a again, d still out
+  EXPECT_EQ(ChooseCandidate(skipped, SelectionRule::kLowestMean, 4), 1);
+  EXPECT_EQ(ChooseCandidate(skipped, SelectionRule::kOneStandardError, 4), 0);
+}
+
 TEST(IdentSelection, BudgetSkipsWholeGroupsInParameterOrder) {
   SelectionOptions o = SmallGrid();
   o.types = {FlsType::kT1};
