@@ -1,12 +1,12 @@
 // Model selection by cross-validation on time blocks (model_selection.hpp).
 // - The fold RMSEs against an independent recomputation (folds built by hand, evaluator on the held-out
 //   blocks), and the fold assignment's balance.
-// - Generalisation on a committed case-study log: every candidate is refitted on the whole log and scored
-//   against F_true on a fresh log of the same plant (another seed): the chosen candidate's fresh RMSE is
-//   within 10 % of the best candidate's. (The chosen one has the lowest cross-validation RMSE by
-//   construction; this asks whether that choice holds on data the selection never saw.)
-// - On 3 synthetic robots x 5 seeds: the nesting contract on every candidate's refit (the 10 % choice
-//   ratios are printed, not asserted: they do not hold at that log size, docs/identification.md).
+// - The choice rules on a hand-made table; repeated cross-validation's folds.
+// - Generalisation (workflows/selection_study.hpp): every candidate refitted on the whole log and scored
+//   against F_true on two fresh logs of the same generator (other seeds): the chosen candidate's RMSE
+//   within 10 % of the best candidate's, on the 3 committed case-study logs (all) and on 3 synthetic robots
+//   x 5 seeds (at least 14 of 15); the nesting contract on every refit. (The chosen one has the lowest
+//   cross-validation RMSE by construction; this asks whether that choice holds on data it never saw.)
 // - Determinism: the candidate table (without its seconds column) and the model are the same bytes with 1
 //   and 2 threads and with either order of starting the fits.
 // - Bad input, through the program: a log with fewer blocks than folds, a fold with no excitation: one
