@@ -112,6 +112,8 @@ TEST(TuneCheckpoint, MalformedFilesGiveOneLineErrorsWithTheLineAndKey) {
       {[](Lines& l) { l[0]["format"] = "t3tune-checkpoint/2"; }, ":1: format"},
       {[](Lines& l) { l[0]["format"] = 2; }, ":1: format"},
       {[](Lines& l) { l[0]["extra"] = 1; }, ":1: extra"},
+      // a fuzz finding (tests/fuzz/corpus/checkpoint/header_without_identity.jsonl): was an internal error
+      {[](Lines& l) { l[0].erase("identity"); }, ":1: identity: missing"},
       {[](Lines& l) { l[0]["identity"].erase("variables"); }, ":1: identity.variables: missing"},
       {[](Lines& l) { l[0]["identity"]["variables"] = nlohmann::json::array(); }, ":1: identity.variables"},
       {[](Lines& l) { l[0]["identity"]["num_scenarios"] = 0; }, ":1: identity.num_scenarios"},
@@ -131,6 +133,10 @@ TEST(TuneCheckpoint, MalformedFilesGiveOneLineErrorsWithTheLineAndKey) {
       {[](Lines& l) { l[3]["record"]["index"] = 7; }, ":4: record.index: expected 1"},
       {[](Lines& l) { std::swap(l[2], l[3]); }, ":3: record.index: expected 0"},
       {[](Lines& l) { l[2]["record"]["start"] = 2; }, ":3: record.start"},  // num_starts is 2
+      // a fuzz finding (corpus/checkpoint/start_without_num_starts.jsonl): allocated per start up to the index
+      {[](Lines& l) { l[0]["identity"].erase("num_starts"); l[2]["record"]["start"] = 133333333; },
+       ":3: record.start: expected an integer in [-1, 9999], got 133333333"},
+      {[](Lines& l) { l[0]["identity"]["num_starts"] = 10001; }, ":1: identity.num_starts"},
       {[](Lines& l) { l[3]["record"]["start"] = -1; }, ":4: record.start: the initial record (-1) must come first"},
       {[](Lines& l) { l.erase(l.begin() + 1); }, ":2: record.start: a start's record before the initial one"},
       {[](Lines& l) { l[1]["record"]["num_diverged"] = 0; }, ":2: record.num_diverged: expected 1"},

@@ -14,6 +14,7 @@
 #include "t3tune/core/input_error.hpp"
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/core/json_node.hpp"
+#include "t3tune/tune/tuner.hpp"
 
 namespace t3tune {
 namespace {
@@ -223,10 +224,11 @@ TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path)
     const JsonNode line(j, "", where);
     if (line_no == 1) {
       line.CheckKeys({"checksum", "format", "identity"});
-      c.identity = j.at("identity");
-      shape = ShapeFromIdentity(line.Get("identity"));
+      const JsonNode identity = line.Get("identity");  // a header without one is refused by name
+      shape = ShapeFromIdentity(identity);
+      c.identity = identity.value();
       if (line.Get("identity").Has("num_starts")) {
-        num_starts = line.Get("identity").Get("num_starts").Integer(1, std::numeric_limits<int>::max());
+        num_starts = line.Get("identity").Get("num_starts").Integer(1, kMaxTuneStarts);
       }
       continue;
     }
@@ -234,7 +236,9 @@ TuneCheckpoint ParseCheckpoint(const std::string& text, const std::string& path)
     c.elapsed_seconds = line.Get("elapsed_seconds").Number();
     if (!line.Has("record")) continue;
     const JsonNode rec = line.Get("record");
-    const long start = rec.Get("start").Integer(-1, num_starts > 0 ? num_starts - 1 : std::numeric_limits<int>::max());
+    // starts[start] is allocated: a start index is bounded even when the identity gives no num_starts (a fuzz
+    // finding: start 133333333 made a 1.7 kB file allocate 3.2 GB)
+    const long start = rec.Get("start").Integer(-1, (num_starts > 0 ? num_starts : kMaxTuneStarts) - 1);
     if (start == -1) {
       if (c.has_initial || !c.starts.empty()) rec.Get("start").Fail("the initial record (-1) must come first, once");
       c.initial = RecordFromJson(rec, shape, -1, 0);

@@ -376,7 +376,7 @@ TuningSpec ParseSpec(const std::string& yaml_text, const std::string& source, co
       a.Fail("unknown algorithm '" + a.String() + "' (expected one of " + TuneAlgorithmNames() + ")");
     }
   }
-  if (top.Has("starts")) o.num_starts = static_cast<int>(top.Child("starts").Integer(1, 10000));
+  if (top.Has("starts")) o.num_starts = static_cast<int>(top.Child("starts").Integer(1, kMaxTuneStarts));
   if (top.Has("seed")) o.seed = static_cast<std::uint64_t>(top.Child("seed").Integer(0, 9007199254740991L));
   if (top.Has("budget")) ReadBudget(top.Child("budget"), &o);
   if (top.Has("initial_step")) {
