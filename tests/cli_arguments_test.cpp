@@ -153,6 +153,9 @@ TEST(CommandLineErrorTest, ParseErrorsAreOnePrintableLine) {
       {{"frobnicate"}, "A subcommand is required"},
       {{"identify", "--data", "{data}/logs/valid_small.csv", "--out", "{dir}/m.json", "--max-iterations", "x\ny"},
        "x\\ny"},
+      // The bound every reader of a start count shares (tune_limits.hpp): a spec, a checkpoint, the option.
+      {{"tune", "--out", "{dir}/new", "--starts", "10001"}, "--starts: Value 10001 not in range 1 to 10000"},
+      {{"tune", "--out", "{dir}/new", "--starts", "0"}, "--starts: Value 0 not in range 1 to 10000"},
   };
   for (size_t k = 0; k < cases.size(); ++k) ExpectRefused(cases[k], "parse" + std::to_string(k));
 }

@@ -17,6 +17,7 @@
 #include "t3tune/tune/tune_outputs.hpp"
 #include "t3tune/tune/tuner.hpp"
 #include "t3tune/tune/tuning_spec.hpp"
+#include "t3tune/tune/tune_limits.hpp"
 #include "workflows/tune_job.hpp"
 
 namespace t3tune::app {
@@ -125,7 +126,7 @@ void AddTuneCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--algorithm", opts->overrides.algorithm, "NLopt algorithm (overrides the spec)");
   cmd->add_option("--starts", opts->overrides.starts, "Number of starts (overrides the spec)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxTuneStarts));
   cmd->add_option("--checkpoint-interval", opts->overrides.checkpoint_interval,
                   "Seconds between checkpoints, 0 = every evaluation")
       ->check(CLI::NonNegativeNumber);

@@ -15,6 +15,7 @@
 #include "t3tune/core/json_file.hpp"
 #include "t3tune/core/json_node.hpp"
 #include "t3tune/tune/tuner.hpp"
+#include "t3tune/tune/tune_limits.hpp"
 
 namespace t3tune {
 namespace {

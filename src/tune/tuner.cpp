@@ -20,6 +20,7 @@
 #include "t3tune/tune/tune_checkpoint.hpp"
 #include "t3tune/tune/tune_history.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
+#include "t3tune/tune/tune_limits.hpp"
 
 // The tuner's OpenMP: the starts as tasks (the executor adds each candidate's scenarios as tasks below them).
 // Without OpenMP the same code runs the tasks in place, in order.
@@ -539,7 +540,10 @@ void TuneRun::Run(TuneSummary* summary) {
 
 bool TuneOptions::IsValid(std::string* why) const {
   const auto num = [](double v) { return FormatDouble(v); };
-  if (num_starts < 1) return Fail(why, "TuneOptions::num_starts = " + std::to_string(num_starts) + "; must be > 0");
+  if (num_starts < 1 || num_starts > kMaxTuneStarts) {
+    return Fail(why, "TuneOptions::num_starts = " + std::to_string(num_starts) + "; must be in [1, " +
+                         std::to_string(kMaxTuneStarts) + "]");
+  }
   if (max_evaluations < 1) {
     return Fail(why, "TuneOptions::max_evaluations = " + std::to_string(max_evaluations) + "; must be > 0");
   }

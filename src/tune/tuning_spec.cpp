@@ -12,6 +12,7 @@
 #include "t3tune/tune/scenario_sampling.hpp"
 #include "t3tune/tune/variable_scaling.hpp"
 #include "t3tune/io/yaml_node.hpp"
+#include "t3tune/tune/tune_limits.hpp"
 #include "../io/yaml_document.hpp"
 
 namespace t3tune {

@@ -57,10 +57,6 @@ struct TuneProgress {
   double elapsed_seconds = 0.0;  // including previous sessions of a resumed run
 };
 
-// The most starts a run may have (a spec's `starts`, a checkpoint's num_starts and start indices): a file cannot
-// make a reader allocate per start beyond it.
-constexpr int kMaxTuneStarts = 10000;
-
 struct TuneOptions {
   TuneAlgorithm algorithm = TuneAlgorithm::kBobyqa;
   int num_starts = 1;
