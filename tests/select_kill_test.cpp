@@ -207,10 +207,13 @@ TEST(SelectKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes
     // Killed on 1 or 2 threads, resumed on 2: the fits are the same whatever the threads.
     std::vector<std::string> cut = SelectArgs(kLog, model);
     cut.insert(cut.end(), {"--threads", i % 2 == 0 ? "1" : "2"});
-    const int status = test::SpawnAndKill(cut, dir, [&out] {
-      fs::remove_all(out);
-      fs::create_directories(out);
-    }, delays[i]);
+    const int status = test::SpawnAndKill(
+        cut, dir,
+        [&out] {
+          fs::remove_all(out);
+          fs::create_directories(out);
+        },
+        [&model] { return fs::exists(model); }, delays[i]);
     ASSERT_EQ(status, 128 + SIGKILL) << "point " << i << ": the run always finished before the kill";
     for (const char* name : {"", ".candidates.csv", ".report.json", ".selection-progress.jsonl"}) {
       EXPECT_FALSE(fs::exists(model + name)) << "point " << i << ": a killed run left " << model << name;

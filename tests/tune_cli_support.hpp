@@ -61,9 +61,11 @@ inline int RunProgram(const std::vector<std::string>& args, const std::string& l
 
 // Starts the program with `args` (logs in `log_dir`) and SIGKILLs it `delay` seconds later. A run that
 // finished before its kill point is started again, after `reset()` (which clears what a run wrote), with half
-// the delay, up to 6 times. Returns the last exit status: 128 + SIGKILL when the kill came first.
+// the delay, up to 6 times. Finished: it exited on its own, or `finished()` says its final outputs exist (the
+// kill landed after their last rename, while the process was ending: a race the delay cannot exclude on a
+// loaded machine). Returns the last exit status: 128 + SIGKILL when the kill came first.
 inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir,
-                        const std::function<void()>& reset, double delay) {
+                        const std::function<void()>& reset, const std::function<bool()>& finished, double delay) {
   int status = 0;
   for (int attempt = 0; attempt < 6; ++attempt, delay *= 0.5) {
     reset();
@@ -71,7 +73,7 @@ inline int SpawnAndKill(const std::vector<std::string>& args, const std::string&
     ::usleep(static_cast<useconds_t>(delay * 1e6));
     ::kill(pid, SIGKILL);
     status = Wait(pid);
-    if (status == 128 + SIGKILL) break;
+    if (status == 128 + SIGKILL && !finished()) break;
   }
   return status;
 }
@@ -79,10 +81,13 @@ inline int SpawnAndKill(const std::vector<std::string>& args, const std::string&
 // The same for a run that writes the output directory `out` (cleared with `out`.partial before each start).
 inline int SpawnAndKill(const std::vector<std::string>& args, const std::string& log_dir, const std::string& out,
                         double delay) {
-  return SpawnAndKill(args, log_dir, [&out] {
-    std::filesystem::remove_all(out);
-    std::filesystem::remove_all(out + ".partial");
-  }, delay);
+  return SpawnAndKill(
+      args, log_dir,
+      [&out] {
+        std::filesystem::remove_all(out);
+        std::filesystem::remove_all(out + ".partial");
+      },
+      [&out] { return std::filesystem::exists(out); }, delay);
 }
 
 }  // namespace t3tune::test
