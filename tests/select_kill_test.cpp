@@ -194,10 +194,7 @@ TEST(SelectKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes
   EXPECT_EQ(RecordedFits(ref + "/model.json.selection-progress.jsonl"), 16);
   EXPECT_FALSE(fs::exists(ref + "/model.json.selection-progress.jsonl.partial"));
 
-  std::mt19937_64 rng(19);
-  std::uniform_real_distribution<double> when(0.0, 0.9 * ref_seconds);
-  std::vector<double> delays = {0.0};
-  while (delays.size() < 10) delays.push_back(when(rng));
+  const std::vector<double> delays = test::KillPoints(ref_seconds);
 
   int identical = 0, with_progress = 0;
   for (size_t i = 0; i < delays.size(); ++i) {

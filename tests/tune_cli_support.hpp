@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,16 @@ inline int Wait(pid_t pid) {
 
 inline int RunProgram(const std::vector<std::string>& args, const std::string& log_dir) {
   return Wait(Spawn(args, log_dir));
+}
+
+// The 10 kill points of a kill test: at once, then 9 seeded uniform delays over the first 90 % of an
+// uninterrupted run's `run_seconds`.
+inline std::vector<double> KillPoints(double run_seconds) {
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> when(0.0, 0.9 * run_seconds);
+  std::vector<double> delays = {0.0};
+  while (delays.size() < 10) delays.push_back(when(rng));
+  return delays;
 }
 
 // Starts the program with `args` (logs in `log_dir`) and SIGKILLs it `delay` seconds later. A run that

@@ -35,10 +35,7 @@ TEST(TuneKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedBytes) 
 
   // The kill points: seconds after the start, drawn from a fixed seed over the reference run's duration; the
   // first is 0 (killed before anything is written).
-  std::mt19937_64 rng(19);
-  std::uniform_real_distribution<double> when(0.0, 0.9 * ref_seconds);
-  std::vector<double> delays = {0.0};
-  while (delays.size() < 10) delays.push_back(when(rng));
+  const std::vector<double> delays = test::KillPoints(ref_seconds);
 
   int identical = 0, before_first_checkpoint = 0, after_a_checkpoint = 0;
   for (size_t i = 0; i < delays.size(); ++i) {

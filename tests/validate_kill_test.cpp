@@ -55,10 +55,7 @@ TEST(ValidateKill, SigkillAtTenSeededPointsThenResumeEndsWithTheUninterruptedByt
   const double ref_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(ReadJsonFile(ref + "/out/session.json").at("rollouts").get<long long>(), 192);
 
-  std::mt19937_64 rng(19);
-  std::uniform_real_distribution<double> when(0.0, 0.9 * ref_seconds);
-  std::vector<double> delays = {0.0};
-  while (delays.size() < 10) delays.push_back(when(rng));
+  const std::vector<double> delays = test::KillPoints(ref_seconds);
 
   int identical = 0, with_progress = 0;
   for (size_t i = 0; i < delays.size(); ++i) {
