@@ -712,16 +712,24 @@ nlohmann::json IdentifySummary::ToJson() const {
   return j;
 }
 
-double TruthRmse(const FlsModel& model, const IdentData& data) {
-  if (!data.HasTruth()) throw std::invalid_argument("TruthRmse: " + data.source + " has no F_true column");
+namespace {
+double RmseAgainst(const FlsModel& model, const IdentData& data, const std::vector<double>& values) {
   FlsEvaluator eval(model);
   double sum = 0.0;
   for (int k = 0; k < data.NumSamples(); ++k) {
     const double e = eval.Evaluate(&data.x[static_cast<size_t>(k) * static_cast<size_t>(data.NumInputs())]) -
-                     data.truth[static_cast<size_t>(k)];
+                     values[static_cast<size_t>(k)];
     sum += e * e;
   }
   return std::sqrt(sum / data.NumSamples());
 }
+}  // namespace
+
+double TruthRmse(const FlsModel& model, const IdentData& data) {
+  if (!data.HasTruth()) throw std::invalid_argument("TruthRmse: " + data.source + " has no F_true column");
+  return RmseAgainst(model, data, data.truth);
+}
+
+double TargetRmse(const FlsModel& model, const IdentData& data) { return RmseAgainst(model, data, data.y); }
 
 }  // namespace t3tune

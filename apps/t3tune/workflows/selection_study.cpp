@@ -21,18 +21,6 @@ IdentLog RobotLog(const std::string& robot, std::uint64_t seed, int experiments,
   return ParseIdentLog(FormatCsv(GenerateDataset(g, SyntheticRobot(robot))), robot + " seed " + std::to_string(seed));
 }
 
-// RMSE of the model against the target y (the differentiated measured z3) over every sample.
-double TargetRmse(const FlsModel& model, const IdentData& data) {
-  FlsEvaluator eval(model);
-  double sum = 0.0;
-  for (int k = 0; k < data.NumSamples(); ++k) {
-    const double e = eval.Evaluate(&data.x[static_cast<size_t>(k) * static_cast<size_t>(data.NumInputs())]) -
-                     data.y[static_cast<size_t>(k)];
-    sum += e * e;
-  }
-  return std::sqrt(sum / data.NumSamples());
-}
-
 double ReturnedTrain(const IdentifySummary::Stage& s) { return s.kept_start ? s.initial_train_rmse : s.fitted_train_rmse; }
 double ReturnedValidation(const IdentifySummary::Stage& s) {
   return s.kept_start ? s.initial_validation_rmse : s.fitted_validation_rmse;

@@ -193,5 +193,7 @@ FlsModel FitIdentData(const IdentData& data, const IdentifyOptions& options, Ide
 // RMSE of the model against the clean truth (F_true) over every sample of `data`; throws
 // std::invalid_argument when the data has no truth column.
 double TruthRmse(const FlsModel& model, const IdentData& data);
+// RMSE of the model against the target y (the differentiated measured z3) over every sample of `data`.
+double TargetRmse(const FlsModel& model, const IdentData& data);
 
 }  // namespace t3tune
