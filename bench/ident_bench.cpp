@@ -20,7 +20,8 @@
 // synthetic log and scored against F_true on a fresh log of the same robot, beside the chosen one. The
 // table hashes also compare two builds (the least squares' sparse accumulation keeps every bit).
 //
-//   build-*/bench/ident_bench --selection [--log datasets/case_study_var0.05.csv] [--max-iterations 10]
+//   build-*/bench/ident_bench --selection [--log datasets/case_study_var0.05.csv] [--max-iterations 10] [--quick]
+// (--quick: only the 2-thread selection per log, for comparing two builds.)
 //
 // Selection-study mode (workflows/selection_study.hpp): on 3 synthetic robots x 5 data seeds, the chosen
 // candidate's RMSE vs F_true on a fresh log over the best candidate's, and the nesting contract of every refit.
@@ -161,7 +162,7 @@ TimedSelection TimeSelection(const t3tune::IdentData& d, t3tune::SelectionOption
   return t;
 }
 
-int SelectionBench(const std::string& log_path, int max_iterations) {
+int SelectionBench(const std::string& log_path, int max_iterations, bool quick) {
   using namespace t3tune;
   DatasetOptions g;
   g.num_experiments = 120;  // 120 x 0.5 s, ~50 rows each: ~6 000 samples
@@ -182,6 +183,12 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
   for (const IdentLog* log : {&synthetic, &committed, &robot}) {
     const IdentData d = PrepareIdentData(*log, o.base.inputs, o.base.differentiator, o.base.split);
     std::vector<unsigned long long> hashes;
+    if (quick) {  // the 2-thread default only: a quick A/B of two builds
+      const TimedSelection fast = TimeSelection(d, o, 2, true);
+      std::printf("  %-26s %5d samples: 2 threads %7.2f s, table hash %016llx\n", log->source.c_str(), d.NumSamples(),
+                  fast.seconds, Fnv(WithoutLastColumn(fast.result.TableCsv())));
+      continue;
+    }
     // 1 thread: one run (the order does not matter). 2 threads: baseline and new alternate in the same run,
     // so that both see the same machine load.
     const TimedSelection one = TimeSelection(d, o, 1, true);
@@ -198,6 +205,7 @@ int SelectionBench(const std::string& log_path, int max_iterations) {
     const bool same = std::all_of(hashes.begin(), hashes.end(), [&](unsigned long long h) { return h == hashes[0]; });
     std::printf("  tables for 1 and 2 threads, both orders: %s\n", same ? "identical" : "DIFFER");
   }
+  if (quick) return 0;
   // The choice on fresh data: every candidate refitted on the whole synthetic log, scored against F_true.
   const IdentData d = PrepareIdentData(synthetic, o.base.inputs, o.base.differentiator, o.base.split);
   const IdentData fresh = PrepareIdentData(fresh_log, o.base.inputs, o.base.differentiator, o.base.split);
@@ -320,11 +328,13 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[a], "--selection") == 0) {
       std::string log = std::string(T3TUNE_SOURCE_DIR) + "/datasets/case_study_var0.05.csv";
       int iterations = 10;
-      for (int k = a + 1; k + 1 < argc; k += 2) {
+      bool quick = false;
+      for (int k = a + 1; k < argc; ++k) quick = quick || std::strcmp(argv[k], "--quick") == 0;
+      for (int k = a + 1; k + 1 < argc; ++k) {
         if (std::strcmp(argv[k], "--log") == 0) log = argv[k + 1];
         if (std::strcmp(argv[k], "--max-iterations") == 0) iterations = std::atoi(argv[k + 1]);
       }
-      return SelectionBench(log, iterations);
+      return SelectionBench(log, iterations, quick);
     }
   }
   int threads = 1;

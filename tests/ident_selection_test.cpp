@@ -145,8 +145,10 @@ TEST(IdentSelection, CaseStudyLogsChoiceWithinTenPercentOfTheBestOnFreshLogs) {
 // Robots of other shapes than the case study (workflows/selection_study.hpp): 3 synthetic robots (smooth,
 // with a saturation, with a product term) x 5 data seeds, 120 experiments (~6 000 samples) each, every
 // candidate of the small grid refitted on the whole log and scored against F_true on two fresh logs of 200
-// experiments. Asserted: the choice within 10 % of the best candidate tried in at least 14 of the 15 logs,
-// on each fresh log (the one miss, smooth seed 3, with its numbers: docs/identification.md). A reduced
+// experiments. Asserted: on every log, the choice's RMSE against the logged target y on each fresh log (its
+// validation RMSE on data selection never saw) within 10 % of the best candidate's; against F_true, within 10 %
+// in at least 14 of the 15 logs on each fresh log (the one miss, smooth seed 3, with its numbers:
+// docs/identification.md). A reduced
 // workload (the sanitizer build, tests/documented_build.hpp) runs seed 1 of each robot only, with the nesting
 // contract asserted and the ratios printed.
 TEST(IdentSelection, ChoiceWithinTenPercentOfTheBestOnThreeSyntheticRobotsOverFiveSeeds) {
@@ -165,6 +167,8 @@ TEST(IdentSelection, ChoiceWithinTenPercentOfTheBestOnThreeSyntheticRobotsOverFi
       const SelectionStudyRow r = RunSelectionStudyOne(robot, seed, o);
       std::printf("%s\n", r.Format().c_str());
       ExpectStudyRowHolds(r, 12);  // 3 types x 2 MF counts x 2 regularisations
+      EXPECT_LE(r.TargetRatio(), 1.10) << r.Format();
+      EXPECT_LE(r.SecondTargetRatio(), 1.10) << r.Format();
       within += r.Ratio() <= 1.10 ? 1 : 0;
       second_within += r.SecondRatio() <= 1.10 ? 1 : 0;
       worst = std::max(worst, r.Ratio());
