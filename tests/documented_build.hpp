@@ -27,12 +27,15 @@ inline std::string WhyNotTheDocumentedBuild() {
 #endif
 }
 
-// True in the sanitizer build (T3TUNE_INSTRUMENTED_BUILD), unless T3TUNE_TEST_WORKLOAD=full: the heaviest
-// tests then run a reduced workload.
+// Whether the heaviest tests run their reduced workload: T3TUNE_TEST_WORKLOAD=reduced or =full decides in any
+// build (so the reduced workload can be run and timed in Release); unset, the sanitizer build
+// (T3TUNE_INSTRUMENTED_BUILD) runs the reduced one and every other build the full one.
 inline bool ReducedWorkload() {
-#ifdef T3TUNE_INSTRUMENTED_BUILD
   const char* workload = std::getenv("T3TUNE_TEST_WORKLOAD");
-  return workload == nullptr || std::string(workload) != "full";
+  if (workload != nullptr && std::string(workload) == "reduced") return true;
+  if (workload != nullptr && std::string(workload) == "full") return false;
+#ifdef T3TUNE_INSTRUMENTED_BUILD
+  return true;
 #else
   return false;
 #endif

@@ -14,6 +14,8 @@
 
 #include <unistd.h>
 
+#include "documented_build.hpp"
+
 namespace t3tune {
 namespace {
 
@@ -97,7 +99,14 @@ TEST_P(HelpExample, RunsAsPrintedOutsideTheCheckout) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path bin_dir = fs::weakly_canonical(fs::path(T3TUNE_BINARY)).parent_path();
+  // The reduced workload (tests/documented_build.hpp) skips the one example that runs the main job at its full
+  // budget; the next example of `run` runs the same job on a small budget.
+  const std::string full_main_job = "t3tune run --out runs/case-study";
   for (size_t i = 0; i < examples.size(); ++i) {
+    if (testing::ReducedWorkload() && examples[i] == full_main_job) {
+      std::printf("skipped (reduced workload): %s\n", examples[i].c_str());
+      continue;
+    }
     const fs::path script = dir / ("example_" + std::to_string(i) + ".sh");
     std::ofstream(script) << examples[i] << "\n";
     const fs::path log = dir / ("example_" + std::to_string(i) + ".log");
