@@ -106,9 +106,10 @@ TEST(DataDrivenGuard, GuardedGainsAreNeverWorseOnTheTruthThanTheDefaultsOverFive
 
   std::vector<double> improvement;
   int unguarded_worse = 0, fallbacks = 0;
-  // Reduced workload (sanitizer build): seed 1 (the guard accepts) and seed 3 (it falls back).
+  // Reduced workload (sanitizer build): seed 3, where the unguarded gains are worse and the guard falls back
+  // (the accepting path runs in DataDrivenTuning and the main job's tests).
   const std::vector<std::uint64_t> seeds =
-      testing::ReducedWorkload() ? std::vector<std::uint64_t>{1, 3} : std::vector<std::uint64_t>{1, 2, 3, 4, 5};
+      testing::ReducedWorkload() ? std::vector<std::uint64_t>{3} : std::vector<std::uint64_t>{1, 2, 3, 4, 5};
   for (const std::uint64_t seed : seeds) {
     IdentifySummary es;
     const FlsModel estimator = Identify(ParseIdentLog(FormatCsv(ClosedLoopIdentLog(seed)), "closed-loop robot log"),

@@ -30,9 +30,14 @@ if(T3TUNE_BUILD_TESTS)
   set(T3TUNE_PYTHON_PRELOAD "")
   if(T3TUNE_SANITIZE)
     # The interpreter is not instrumented: the ASan runtime must be loaded before anything else, so the
-    # instrumented module can be imported (docs/reliability.md). Only for the Python tests' own processes.
+    # instrumented module can be imported (docs/reliability.md). libstdc++ right after it: the interpreter
+    # does not link it, and ASan resolves the real __cxa_throw when it starts; without it the module's first
+    # C++ exception aborts the interpreter (ASan "CHECK failed: ... real___cxa_throw != 0").
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-      OUTPUT_VARIABLE T3TUNE_PYTHON_PRELOAD OUTPUT_STRIP_TRAILING_WHITESPACE)
+      OUTPUT_VARIABLE T3TUNE_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+      OUTPUT_VARIABLE T3TUNE_STDCXX_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(T3TUNE_PYTHON_PRELOAD "${T3TUNE_ASAN_RUNTIME}:${T3TUNE_STDCXX_RUNTIME}")
     list(APPEND T3TUNE_PYTHON_TEST_ENV "LD_PRELOAD=${T3TUNE_PYTHON_PRELOAD}")
   endif()
   add_test(NAME python_bindings
