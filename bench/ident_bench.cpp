@@ -182,7 +182,6 @@ int SelectionBench(const std::string& log_path, int max_iterations, bool quick) 
   SelectionResult chosen_on_synthetic;
   for (const IdentLog* log : {&synthetic, &committed, &robot}) {
     const IdentData d = PrepareIdentData(*log, o.base.inputs, o.base.differentiator, o.base.split);
-    std::vector<unsigned long long> hashes;
     if (quick) {  // the 2-thread default only: a quick A/B of two builds
       const TimedSelection fast = TimeSelection(d, o, 2, true);
       std::printf("  %-26s %5d samples: 2 threads %7.2f s, table hash %016llx\n", log->source.c_str(), d.NumSamples(),
@@ -191,6 +190,7 @@ int SelectionBench(const std::string& log_path, int max_iterations, bool quick) 
     }
     // 1 thread: one run (the order does not matter). 2 threads: baseline and new alternate in the same run,
     // so that both see the same machine load.
+    std::vector<unsigned long long> hashes;
     const TimedSelection one = TimeSelection(d, o, 1, true);
     const TimedSelection base = TimeSelection(d, o, 2, false);
     const TimedSelection fast = TimeSelection(d, o, 2, true);

@@ -8,7 +8,7 @@
 // itself: it asserts the documented numbers too. A closed loop with a switching control amplifies any
 // difference in the last bits to the 4th printed digit, so a build that rounded differently would fail here.
 //
-// The sanitizer build runs 3-5x slower; its heaviest tests (over ~30 s in Release) run a reduced workload
+// The sanitizer build runs about 7x slower (docs/reliability.md); its heaviest tests (over ~30 s in Release) run a reduced workload
 // (fewer seeds or plants, ReducedWorkload()): the same code paths, with the assertions that need the full
 // workload (the aggregate over every seed, the documented table) kept for the full runs.
 #pragma once
@@ -31,9 +31,10 @@ inline std::string WhyNotTheDocumentedBuild() {
 // build (so the reduced workload can be run and timed in Release); unset, the sanitizer build
 // (T3TUNE_INSTRUMENTED_BUILD) runs the reduced one and every other build the full one.
 inline bool ReducedWorkload() {
-  const char* workload = std::getenv("T3TUNE_TEST_WORKLOAD");
-  if (workload != nullptr && std::string(workload) == "reduced") return true;
-  if (workload != nullptr && std::string(workload) == "full") return false;
+  const char* set = std::getenv("T3TUNE_TEST_WORKLOAD");
+  const std::string workload = set != nullptr ? set : "";
+  if (workload == "reduced") return true;
+  if (workload == "full") return false;
 #ifdef T3TUNE_INSTRUMENTED_BUILD
   return true;
 #else

@@ -150,7 +150,7 @@ TEST(IdentSelection, CaseStudyLogsChoiceWithinTenPercentOfTheBestOnFreshLogs) {
 // in at least 14 of the 15 logs on each fresh log (the one miss, smooth seed 3, with its numbers:
 // docs/identification.md). A reduced
 // workload (the sanitizer build, tests/documented_build.hpp) runs seed 1 of each robot only, with the nesting
-// contract asserted and the ratios printed.
+// contract and the ratios against y asserted and the F_true ratios printed.
 TEST(IdentSelection, ChoiceWithinTenPercentOfTheBestOnThreeSyntheticRobotsOverFiveSeeds) {
   SelectionStudyOptions o;
   o.num_experiments = kStudyExperiments;
